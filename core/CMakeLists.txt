@@ -19,6 +19,7 @@ set(PRIMGRASP_STAGE_DIRS
   selection   # surface variation and Delta (Sec. IV-A)
   detector    # the whole pipeline
   output      # detection JSON
+  intent      # shared control: intent tracker and scorer loading (docs/intent.md)
   synth       # the virtual sensor
 )
 foreach(stage IN LISTS PRIMGRASP_STAGE_DIRS)

@@ -62,10 +62,10 @@ int run_plugins(const PluginsArgs& args) {
   const PluginRegistry::Listing listing = registry.list();
   std::cout << "search path:\n";
   for (const std::string& dir : registry.search_path()) std::cout << "  " << dir << "\n";
-  std::cout << std::left << std::setw(10) << "KIND" << std::setw(20) << "NAME" << std::setw(10)
+  std::cout << std::left << std::setw(15) << "KIND" << std::setw(22) << "NAME" << std::setw(10)
             << "VERSION" << std::setw(5) << "ABI" << "FILE\n";
   for (const PluginInfo& p : listing.found) {
-    std::cout << std::setw(10) << to_string(p.kind) << std::setw(20) << p.name << std::setw(10)
+    std::cout << std::setw(15) << to_string(p.kind) << std::setw(22) << p.name << std::setw(10)
               << p.version << std::setw(5) << p.abi_version << p.file << "\n";
   }
   for (const std::string& problem : listing.problems) std::cout << "refused: " << problem << "\n";

@@ -26,16 +26,20 @@ namespace primgrasp {
 
 class Primitive;
 class RobotAdapter;
+class IntentScorer;
 
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+// 2: the intent_scorer kind (IntentScorer, make_intent_scorer).
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
-enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2 };
-PRIMGRASP_EXPORT const char* to_string(PluginKind kind);  // "primitive", "robot"
+enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2, kIntentScorer = 3 };
+// "primitive", "robot", "intent_scorer"
+PRIMGRASP_EXPORT const char* to_string(PluginKind kind);
 
 // Factories take the plugin's config subtree, already validated against `config_schema` with
 // the schema's defaults filled in, and throw ConfigError for what a schema cannot express.
 using PrimitiveFactory = std::unique_ptr<Primitive> (*)(const nlohmann::json& config);
 using RobotAdapterFactory = std::unique_ptr<RobotAdapter> (*)(const nlohmann::json& config);
+using IntentScorerFactory = std::unique_ptr<IntentScorer> (*)(const nlohmann::json& config);
 
 struct PluginDescriptor {
   std::uint32_t abi_version = kPluginAbiVersion;
@@ -46,6 +50,8 @@ struct PluginDescriptor {
   PrimitiveFactory make_primitive = nullptr;        // set iff kind == kPrimitive
   RobotAdapterFactory make_robot_adapter = nullptr; // set iff kind == kRobotAdapter
   bool thread_safe = true;         // const calls may run concurrently
+  // Last, so that existing aggregate initialisers of the fields above stay valid.
+  IntentScorerFactory make_intent_scorer = nullptr; // set iff kind == kIntentScorer
 };
 
 }  // namespace primgrasp

@@ -4,7 +4,7 @@
 // config), then each directory of the PRIMGRASP_PLUGIN_PATH environment variable (':'
 // separated), then the default directory next to the core library (lib/primgrasp/plugins, both
 // in the build tree and under an install prefix). A plugin named NAME of kind KIND lives in a
-// file `pg_<KIND>_<NAME>.so` (KIND = primitive | robot); the first match on the path wins.
+// file `pg_<KIND>_<NAME>.so` (KIND = primitive | robot | intent_scorer); the first match on the path wins.
 //
 // Every instance returned by create_*() keeps its shared object loaded for as long as it lives.
 #pragma once
@@ -61,6 +61,8 @@ class PRIMGRASP_EXPORT PluginRegistry {
   std::shared_ptr<Primitive> create_primitive(const std::string& name,
                                               const nlohmann::json& config) const;
   std::shared_ptr<RobotAdapter> create_robot_adapter(const std::string& name,
+                                                     const nlohmann::json& config) const;
+  std::shared_ptr<IntentScorer> create_intent_scorer(const std::string& name,
                                                      const nlohmann::json& config) const;
 
   // Loads one file and checks its descriptor: entry point present, ABI version, a known kind,

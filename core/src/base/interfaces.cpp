@@ -1,6 +1,7 @@
 // Out-of-line virtual destructors: the interfaces' vtables and type info live in the core, so
 // that every plugin shares them.
 #include "primgrasp/grasp_strategy.h"
+#include "primgrasp/intent_scorer.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
 
@@ -9,5 +10,6 @@ namespace primgrasp {
 Primitive::~Primitive() = default;
 GraspStrategy::~GraspStrategy() = default;
 RobotAdapter::~RobotAdapter() = default;
+IntentScorer::~IntentScorer() = default;
 
 }  // namespace primgrasp

@@ -49,6 +49,7 @@ const char* to_string(PluginKind kind) {
   switch (kind) {
     case PluginKind::kPrimitive: return "primitive";
     case PluginKind::kRobotAdapter: return "robot";
+    case PluginKind::kIntentScorer: return "intent_scorer";
   }
   return "unknown";
 }

@@ -1,1 +1,1 @@
-primgrasp_add_stage(output SOURCES output.cpp)
+primgrasp_add_stage(output SOURCES output.cpp read_detection.cpp)

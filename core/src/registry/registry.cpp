@@ -15,6 +15,7 @@
 #include <nlohmann/json.hpp>
 
 #include "primgrasp/error.h"
+#include "primgrasp/intent_scorer.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
 
@@ -35,7 +36,8 @@ bool valid_name(const char* name) {
 }
 
 bool known_kind(PluginKind kind) {
-  return kind == PluginKind::kPrimitive || kind == PluginKind::kRobotAdapter;
+  return kind == PluginKind::kPrimitive || kind == PluginKind::kRobotAdapter ||
+         kind == PluginKind::kIntentScorer;
 }
 
 std::string file_name(PluginKind kind, const std::string& name) {
@@ -52,7 +54,9 @@ bool parse_file_name(const fs::path& file, Expected* out) {
   const std::string base = file.filename().string();
   if (base.size() < 3 || base.compare(base.size() - 3, 3, ".so") != 0) return false;
   const std::string stem = base.substr(0, base.size() - 3);
-  for (PluginKind kind : {PluginKind::kPrimitive, PluginKind::kRobotAdapter}) {
+  // intent_scorer before anything shorter that could be its prefix.
+  for (PluginKind kind :
+       {PluginKind::kIntentScorer, PluginKind::kPrimitive, PluginKind::kRobotAdapter}) {
     const std::string prefix = std::string("pg_") + to_string(kind) + "_";
     if (stem.size() > prefix.size() && stem.compare(0, prefix.size(), prefix) == 0) {
       out->kind = kind;
@@ -78,7 +82,7 @@ PluginInfo check_descriptor(const PluginDescriptor* d, const std::string& where,
   }
   if (!known_kind(d->kind)) {
     refuse(where, "unknown plugin kind " + std::to_string(static_cast<std::uint32_t>(d->kind)) +
-                      ", expected 1 (primitive) or 2 (robot)");
+                      ", expected 1 (primitive), 2 (robot) or 3 (intent_scorer)");
   }
   const char* kind = to_string(d->kind);
   if (expected != nullptr && d->kind != expected->kind) {
@@ -94,11 +98,24 @@ PluginInfo check_descriptor(const PluginDescriptor* d, const std::string& where,
                       "expected '" + expected->name + "' (or a file " +
                       file_name(d->kind, d->name) + ")");
   }
-  const bool has_factory = d->kind == PluginKind::kPrimitive ? d->make_primitive != nullptr
-                                                             : d->make_robot_adapter != nullptr;
+  bool has_factory = false;
+  const char* factory_name = "";
+  switch (d->kind) {
+    case PluginKind::kPrimitive:
+      has_factory = d->make_primitive != nullptr;
+      factory_name = "make_primitive";
+      break;
+    case PluginKind::kRobotAdapter:
+      has_factory = d->make_robot_adapter != nullptr;
+      factory_name = "make_robot_adapter";
+      break;
+    case PluginKind::kIntentScorer:
+      has_factory = d->make_intent_scorer != nullptr;
+      factory_name = "make_intent_scorer";
+      break;
+  }
   if (!has_factory) {
-    refuse(where, std::string(kind) + " plugin '" + d->name + "' has a null " +
-                      (d->kind == PluginKind::kPrimitive ? "make_primitive" : "make_robot_adapter") +
+    refuse(where, std::string(kind) + " plugin '" + d->name + "' has a null " + factory_name +
                       " factory");
   }
   if (d->version == nullptr || *d->version == '\0') {
@@ -133,7 +150,7 @@ Loaded load_file(const fs::path& path) {
   const std::string where = "plugin file " + file;
   Expected expected;
   if (!parse_file_name(path, &expected)) {
-    refuse(where, "file name is not pg_<primitive|robot>_<name>.so");
+    refuse(where, "file name is not pg_<primitive|robot|intent_scorer>_<name>.so");
   }
   Loaded out;
   try {
@@ -310,47 +327,47 @@ PluginInfo PluginRegistry::find(PluginKind kind, const std::string& name) const 
   return impl_->find(kind, name, search_path()).info;
 }
 
-std::shared_ptr<Primitive> PluginRegistry::create_primitive(const std::string& name,
-                                                            const nlohmann::json& config) const {
-  const Loaded& p = impl_->find(PluginKind::kPrimitive, name, search_path());
-  std::unique_ptr<Primitive> object;
+namespace {
+
+// Runs a factory of the plugin `p`: a ConfigError passes through, any other failure becomes a
+// PluginError naming the plugin and its file.
+template <typename T, typename Factory>
+std::shared_ptr<T> create(const Loaded& p, Factory factory, const std::string& name,
+                          const nlohmann::json& config) {
+  const std::string what =
+      std::string(to_string(p.info.kind)) + " plugin '" + name + "' (" + p.info.file + ")";
+  std::unique_ptr<T> object;
   try {
-    object = p.descriptor->make_primitive(config);
+    object = factory(config);
   } catch (const ConfigError&) {
     throw;
   } catch (const std::exception& e) {
-    throw PluginError("primitive plugin '" + name + "' (" + p.info.file +
-                      "): factory failed: " + e.what());
+    throw PluginError(what + ": factory failed: " + e.what());
   } catch (...) {
-    throw PluginError("primitive plugin '" + name + "' (" + p.info.file +
-                      "): factory threw a non-standard exception");
+    throw PluginError(what + ": factory threw a non-standard exception");
   }
-  if (!object) {
-    throw PluginError("primitive plugin '" + name + "' (" + p.info.file +
-                      "): factory returned null");
-  }
+  if (!object) throw PluginError(what + ": factory returned null");
   return keep_loaded(std::move(object), p.library);
+}
+
+}  // namespace
+
+std::shared_ptr<Primitive> PluginRegistry::create_primitive(const std::string& name,
+                                                            const nlohmann::json& config) const {
+  const Loaded& p = impl_->find(PluginKind::kPrimitive, name, search_path());
+  return create<Primitive>(p, p.descriptor->make_primitive, name, config);
 }
 
 std::shared_ptr<RobotAdapter> PluginRegistry::create_robot_adapter(
     const std::string& name, const nlohmann::json& config) const {
   const Loaded& p = impl_->find(PluginKind::kRobotAdapter, name, search_path());
-  std::unique_ptr<RobotAdapter> object;
-  try {
-    object = p.descriptor->make_robot_adapter(config);
-  } catch (const ConfigError&) {
-    throw;
-  } catch (const std::exception& e) {
-    throw PluginError("robot plugin '" + name + "' (" + p.info.file +
-                      "): factory failed: " + e.what());
-  } catch (...) {
-    throw PluginError("robot plugin '" + name + "' (" + p.info.file +
-                      "): factory threw a non-standard exception");
-  }
-  if (!object) {
-    throw PluginError("robot plugin '" + name + "' (" + p.info.file + "): factory returned null");
-  }
-  return keep_loaded(std::move(object), p.library);
+  return create<RobotAdapter>(p, p.descriptor->make_robot_adapter, name, config);
+}
+
+std::shared_ptr<IntentScorer> PluginRegistry::create_intent_scorer(
+    const std::string& name, const nlohmann::json& config) const {
+  const Loaded& p = impl_->find(PluginKind::kIntentScorer, name, search_path());
+  return create<IntentScorer>(p, p.descriptor->make_intent_scorer, name, config);
 }
 
 PluginInfo PluginRegistry::inspect(const std::string& file) {

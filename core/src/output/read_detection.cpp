@@ -1,0 +1,225 @@
+// Reading a detection JSON back (schemas/detection.schema.json), for hosts that work on a saved
+// detection (e.g. `primgrasp intent`). Errors name the file and the key path.
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include "primgrasp/error.h"
+#include "primgrasp/output.h"
+
+namespace primgrasp {
+namespace {
+
+using nlohmann::json;
+
+class Reader {
+ public:
+  explicit Reader(std::string source) : source_(std::move(source)) {}
+
+  [[noreturn]] void fail(const std::string& key, const std::string& expected,
+                         const json* got) const {
+    std::string g = got == nullptr ? "nothing" : got->dump();
+    if (g.size() > 60) g = g.substr(0, 57) + "...";
+    throw InputError("detection '" + source_ + "': `" + key + "`: expected " + expected +
+                     ", got " + g);
+  }
+
+  const json& at(const json& obj, const std::string& path, const char* key) const {
+    if (!obj.is_object() || !obj.contains(key)) fail(join(path, key), "a value (required key)", nullptr);
+    return obj.at(key);
+  }
+
+  double number(const json& v, const std::string& key, bool null_is_nan = false) const {
+    if (v.is_number()) return v.get<double>();
+    if (null_is_nan && v.is_null()) return kNaN;
+    fail(key, null_is_nan ? "a number or null" : "a number", &v);
+  }
+  long long integer(const json& v, const std::string& key) const {
+    if (v.is_number_integer() || v.is_number_unsigned()) {
+      const long long i = v.get<long long>();
+      if (i >= 0) return i;
+    }
+    fail(key, "an integer >= 0", &v);
+  }
+  std::string string(const json& v, const std::string& key) const {
+    if (!v.is_string()) fail(key, "a string", &v);
+    return v.get<std::string>();
+  }
+  bool boolean(const json& v, const std::string& key) const {
+    if (!v.is_boolean()) fail(key, "true or false", &v);
+    return v.get<bool>();
+  }
+  Eigen::Vector3d vec3(const json& v, const std::string& key, bool null_is_nan = false) const {
+    if (!v.is_array() || v.size() != 3) fail(key, "an array of 3 numbers", &v);
+    return {number(v[0], key + "[0]", null_is_nan), number(v[1], key + "[1]", null_is_nan),
+            number(v[2], key + "[2]", null_is_nan)};
+  }
+  Eigen::Matrix4d matrix4(const json& v, const std::string& key) const {
+    if (!v.is_array() || v.size() != 4) fail(key, "a 4x4 matrix (4 rows of 4 numbers)", &v);
+    Eigen::Matrix4d m;
+    for (int r = 0; r < 4; ++r) {
+      const json& row = v[static_cast<std::size_t>(r)];
+      const std::string rk = key + "[" + std::to_string(r) + "]";
+      if (!row.is_array() || row.size() != 4) fail(rk, "a row of 4 numbers", &row);
+      for (int c = 0; c < 4; ++c) {
+        m(r, c) = number(row[static_cast<std::size_t>(c)], rk + "[" + std::to_string(c) + "]");
+      }
+    }
+    return m;
+  }
+  std::vector<int> indices(const json& v, const std::string& key) const {
+    if (!v.is_array()) fail(key, "an array of integers", &v);
+    std::vector<int> out;
+    out.reserve(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      out.push_back(static_cast<int>(integer(v[i], key + "[" + std::to_string(i) + "]")));
+    }
+    return out;
+  }
+
+  static std::string join(const std::string& path, const std::string& key) {
+    return path.empty() ? key : path + "." + key;
+  }
+
+  Grasp grasp(const json& g, const std::string& p) const {
+    if (!g.is_object()) fail(p, "a grasp object", &g);
+    Grasp out;
+    const std::string kind = string(at(g, p, "kind"), join(p, "kind"));
+    if (kind == "top") {
+      out.kind = GraspKind::kTop;
+    } else if (kind == "side") {
+      out.kind = GraspKind::kSide;
+    } else if (kind == "pinch") {
+      out.kind = GraspKind::kPinch;
+    } else {
+      fail(join(p, "kind"), "one of top, side, pinch", &g.at("kind"));
+    }
+    out.label = string(at(g, p, "label"), join(p, "label"));
+    out.g_p = vec3(at(g, p, "g_p"), join(p, "g_p"));
+    out.g1 = vec3(at(g, p, "g1"), join(p, "g1"));
+    out.g2 = vec3(at(g, p, "g2"), join(p, "g2"));
+    out.pose = matrix4(at(g, p, "pose"), join(p, "pose"));
+    out.g_p_offset = g.contains("g_p_offset") ? vec3(g["g_p_offset"], join(p, "g_p_offset"))
+                                              : out.g_p;
+    out.pre_grasp = g.contains("pre_grasp") ? matrix4(g["pre_grasp"], join(p, "pre_grasp"))
+                                            : out.pose;
+    if (g.contains("object_width")) {
+      out.object_width = number(g["object_width"], join(p, "object_width"), true);
+    }
+    if (g.contains("fits_gripper")) {
+      out.fits_gripper = boolean(g["fits_gripper"], join(p, "fits_gripper"));
+    }
+    if (g.contains("score")) out.score = number(g["score"], join(p, "score"), true);
+    return out;
+  }
+
+  PrimitiveModel primitive(const json& m, const std::string& p) const {
+    if (!m.is_object()) fail(p, "a primitive object or null", &m);
+    PrimitiveModel out;
+    out.type = string(at(m, p, "type"), join(p, "type"));
+    const json& params = at(m, p, "params");
+    if (!params.is_object()) fail(join(p, "params"), "an object of number arrays", &params);
+    for (auto it = params.begin(); it != params.end(); ++it) {
+      const std::string k = join(p, "params." + it.key());
+      if (!it->is_array()) fail(k, "an array of numbers", &*it);
+      NamedParam np{it.key(), {}};
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        np.values.push_back(number((*it)[i], k + "[" + std::to_string(i) + "]", true));
+      }
+      out.params.push_back(std::move(np));
+    }
+    out.rmse = number(at(m, p, "rmse"), join(p, "rmse"), true);
+    return out;
+  }
+
+  Detection detection(const json& d) const {
+    if (!d.is_object()) fail("(top level)", "a detection object", &d);
+    const json& version = at(d, "", "schema_version");
+    if (!version.is_string() || version.get<std::string>() != kDetectionSchemaVersion) {
+      fail("schema_version", std::string("\"") + kDetectionSchemaVersion + "\"", &version);
+    }
+    Detection out;
+    const json& input = at(d, "", "input");
+    out.input.path = string(at(input, "input", "path"), "input.path");
+    out.input.points = static_cast<std::size_t>(integer(at(input, "input", "points"), "input.points"));
+    out.input.organized = boolean(at(input, "input", "organized"), "input.organized");
+    out.input.width = static_cast<std::uint32_t>(integer(at(input, "input", "width"), "input.width"));
+    out.input.height =
+        static_cast<std::uint32_t>(integer(at(input, "input", "height"), "input.height"));
+    const json& frame = at(d, "", "frame");
+    out.frame_source = string(at(frame, "frame", "source"), "frame.source");
+    out.camera_to_base = matrix4(at(frame, "frame", "camera_to_base"), "frame.camera_to_base");
+    const json& plane = at(d, "", "support_plane");
+    if (!plane.is_null()) {
+      out.support_plane.found = true;
+      out.support_plane.normal = vec3(at(plane, "support_plane", "normal"), "support_plane.normal");
+      out.support_plane.offset = number(at(plane, "support_plane", "offset"), "support_plane.offset");
+    }
+    const json& objects = at(d, "", "objects");
+    if (!objects.is_array()) fail("objects", "an array of objects", &objects);
+    for (std::size_t i = 0; i < objects.size(); ++i) {
+      const std::string p = "objects[" + std::to_string(i) + "]";
+      const json& o = objects[i];
+      if (!o.is_object()) fail(p, "an object", &o);
+      DetectedObject obj;
+      obj.id = static_cast<int>(integer(at(o, p, "id"), join(p, "id")));
+      obj.num_points = static_cast<std::size_t>(integer(at(o, p, "num_points"), join(p, "num_points")));
+      obj.centroid = vec3(at(o, p, "centroid"), join(p, "centroid"), true);
+      obj.delta = number(at(o, p, "delta"), join(p, "delta"), true);
+      if (o.contains("indices")) obj.indices = indices(o["indices"], join(p, "indices"));
+      const json& prim = at(o, p, "primitive");
+      if (!prim.is_null()) {
+        obj.primitive = primitive(prim, join(p, "primitive"));
+      } else {
+        obj.no_primitive_reason = o.contains("no_primitive_reason")
+                                      ? string(o["no_primitive_reason"], join(p, "no_primitive_reason"))
+                                      : std::string("unknown");
+      }
+      const json& grasps = at(o, p, "grasps");
+      if (!grasps.is_array()) fail(join(p, "grasps"), "an array of grasps", &grasps);
+      for (std::size_t g = 0; g < grasps.size(); ++g) {
+        obj.grasps.push_back(grasp(grasps[g], join(p, "grasps[" + std::to_string(g) + "]")));
+      }
+      out.objects.push_back(std::move(obj));
+    }
+    if (d.contains("timing_ms") && d["timing_ms"].is_object()) {
+      for (auto it = d["timing_ms"].begin(); it != d["timing_ms"].end(); ++it) {
+        if (!it->is_number()) continue;
+        if (it.key() == "total") {
+          out.total_ms = it->get<double>();
+        } else {
+          out.timing_ms.push_back({it.key(), it->get<double>()});
+        }
+      }
+    }
+    return out;
+  }
+
+ private:
+  std::string source_;
+};
+
+}  // namespace
+
+Detection detection_from_json(const json& document, const std::string& source) {
+  return Reader(source).detection(document);
+}
+
+Detection read_detection(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError("cannot read detection '" + path + "'");
+  std::ostringstream text;
+  text << in.rdbuf();
+  const json document = json::parse(text.str(), nullptr, false);
+  if (document.is_discarded()) {
+    // Re-parse with exceptions for the position of the syntax error.
+    try {
+      (void)json::parse(text.str());
+    } catch (const json::exception& e) {
+      throw InputError("cannot parse detection '" + path + "': " + e.what());
+    }
+  }
+  return detection_from_json(document, path);
+}
+
+}  // namespace primgrasp

@@ -1,0 +1,30 @@
+// `primgrasp intent DETECTION.json TRAJECTORY.csv` and `primgrasp intent simulate` (docs/cli.md,
+// docs/intent.md).
+#pragma once
+
+#include <string>
+
+namespace primgrasp::cli {
+
+struct IntentArgs {
+  std::string detection;
+  std::string trajectory;
+  std::string output;   // JSON file (atomic), optional
+  std::string scorer;   // overrides the config's scorer
+  std::string config;   // intent config YAML (schemas/intent.schema.json), optional
+  bool quiet = false;   // no per-step lines on stdout
+};
+
+struct IntentSimulateArgs {
+  int trajectories = 200;
+  int per_scene = 5;
+  unsigned seed = 1;
+  std::string output_dir;  // CSV, JSON and SVG go here (created)
+  std::string markdown;    // results page to write (e.g. docs/results-intent.md), optional
+  std::string config;      // intent config YAML for the tracker options and scorer settings
+};
+
+int run_intent(const IntentArgs& args);
+int run_intent_simulate(const IntentSimulateArgs& args);
+
+}  // namespace primgrasp::cli

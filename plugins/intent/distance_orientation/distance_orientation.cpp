@@ -1,0 +1,112 @@
+// The distance + orientation intent scorer (the paper's Sec. V; docs/intent.md):
+//   c_g = (w_d * exp(-d^2 / (2 L^2)) + w_o * exp(-theta^2 / (2 A^2))) / (w_d + w_o)
+// with d = |p - g_p| (m) and theta the geodesic angle between the end-effector rotation and the
+// grasp's (rad). Memoryless: c_g depends on the current sample only.
+#include "distance_orientation.h"
+
+#include <cmath>
+#include <string>
+
+#include "common/schema_defaults.h"
+#include "primgrasp/error.h"
+
+namespace primgrasp {
+namespace {
+
+const char* const kSchema = R"json({
+  "$schema": "http://json-schema.org/draft-07/schema#",
+  "title": "distance_orientation",
+  "description": "The paper's Sec. V confidence: a Gaussian kernel of the end-effector-to-grasp distance and one of the orientation misalignment, mixed by weight.",
+  "type": "object",
+  "additionalProperties": false,
+  "properties": {
+    "distance_weight": {"type": "number", "minimum": 0, "default": 0.5,
+      "description": "w_d: weight of the distance term (the weights are normalised by their sum)"},
+    "orientation_weight": {"type": "number", "minimum": 0, "default": 0.5,
+      "description": "w_o: weight of the orientation term"},
+    "length_scale": {"type": "number", "exclusiveMinimum": 0, "default": 0.1,
+      "description": "L: distance at which the distance term falls to exp(-1/2), m"},
+    "angle_scale_deg": {"type": "number", "exclusiveMinimum": 0, "maximum": 180, "default": 30,
+      "description": "A: misalignment at which the orientation term falls to exp(-1/2), degrees"}
+  }
+})json";
+
+constexpr double kPi = 3.14159265358979323846;
+
+class DistanceOrientation final : public IntentScorer {
+ public:
+  DistanceOrientation(double w_d, double w_o, double length, double angle)
+      : w_d_(w_d / (w_d + w_o)),
+        w_o_(w_o / (w_d + w_o)),
+        inv_2l2_(1.0 / (2.0 * length * length)),
+        inv_2a2_(1.0 / (2.0 * angle * angle)) {}
+
+  const std::string& name() const override { return name_; }
+  std::size_t state_size() const override { return 0; }
+  void reset(const IntentCandidate*, std::size_t, double*) const override {}
+
+  void update(const EndEffectorSample& s, const EndEffectorSample*, const IntentCandidate* c,
+              std::size_t n, double*, double* confidences) const override {
+    for (std::size_t i = 0; i < n; ++i) {
+      const double d2 = (s.position - c[i].position).squaredNorm();
+      const double theta = rotation_angle(s.orientation, c[i].orientation);
+      confidences[i] = w_d_ * std::exp(-d2 * inv_2l2_) + w_o_ * std::exp(-theta * theta * inv_2a2_);
+    }
+  }
+
+ private:
+  std::string name_ = "distance_orientation";
+  double w_d_;
+  double w_o_;
+  double inv_2l2_;
+  double inv_2a2_;
+};
+
+[[noreturn]] void bad(const std::string& key, const std::string& expected,
+                      const nlohmann::json& got) {
+  throw ConfigError("`distance_orientation." + key + "`: expected " + expected + ", got " +
+                    got.dump());
+}
+
+double number(const nlohmann::json& c, const char* key) {
+  const nlohmann::json& v = c.at(key);
+  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(key, "a finite number", v);
+  return v.get<double>();
+}
+
+}  // namespace
+
+const char* distance_orientation_schema() { return kSchema; }
+
+std::unique_ptr<IntentScorer> make_distance_orientation(const nlohmann::json& config) {
+  if (!config.is_null() && !config.is_object()) bad("", "a mapping of scorer keys", config);
+  const nlohmann::json c = plugin_support::with_schema_defaults(config, kSchema);
+  const double w_d = number(c, "distance_weight");
+  const double w_o = number(c, "orientation_weight");
+  const double length = number(c, "length_scale");
+  const double angle_deg = number(c, "angle_scale_deg");
+  if (w_d < 0) bad("distance_weight", "a number >= 0", c.at("distance_weight"));
+  if (w_o < 0) bad("orientation_weight", "a number >= 0", c.at("orientation_weight"));
+  if (!(w_d + w_o > 0)) {
+    bad("orientation_weight", "a positive weight when distance_weight is 0", c.at("orientation_weight"));
+  }
+  if (!(length > 0)) bad("length_scale", "a number > 0", c.at("length_scale"));
+  if (!(angle_deg > 0 && angle_deg <= 180)) bad("angle_scale_deg", "a number in (0, 180]", c.at("angle_scale_deg"));
+  return std::make_unique<DistanceOrientation>(w_d, w_o, length, angle_deg * kPi / 180.0);
+}
+
+const PluginDescriptor* distance_orientation_descriptor() {
+  static const PluginDescriptor d = [] {
+    PluginDescriptor d;
+    d.kind = PluginKind::kIntentScorer;
+    d.name = "distance_orientation";
+    d.version = "1.0.0";
+    d.config_schema = kSchema;
+    d.make_intent_scorer = &make_distance_orientation;
+    d.thread_safe = true;
+    return d;
+  }();
+  return &d;
+}
+
+}  // namespace primgrasp

@@ -1,0 +1,414 @@
+// Scorers, tracker, scorer loading, intent config, detection reading and the RPY deltas.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "distance_orientation.h"
+#include "goal_inference.h"
+#include "intent_fixtures.h"
+#include "primgrasp/error.h"
+#include "primgrasp/intent.h"
+#include "primgrasp/output.h"
+#include "primgrasp/registry.h"
+
+namespace primgrasp {
+namespace {
+
+using namespace intent_test;
+using ::testing::HasSubstr;
+using nlohmann::json;
+
+std::vector<double> score(const IntentScorer& s, const std::vector<IntentCandidate>& c,
+                          const EndEffectorSample& x) {
+  std::vector<double> state(s.state_size() * c.size()), out(c.size());
+  s.reset(c.data(), c.size(), state.data());
+  s.update(x, nullptr, c.data(), c.size(), state.data(), out.data());
+  return out;
+}
+
+// ---- distance_orientation ----------------------------------------------------------------------
+
+TEST(DistanceOrientation, OneAtTheGraspAndTheKernelValueAtOneLengthScale) {
+  const auto s = make_distance_orientation(json::object());
+  const std::vector<IntentCandidate> c{candidate(0, 0, {0.1, 0.2, 0.3}, rz(40))};
+  EXPECT_NEAR(score(*s, c, sample(0, {0.1, 0.2, 0.3}, rz(40)))[0], 1.0, 1e-12);
+  // d = L = 0.1 m, aligned: 0.5 * exp(-1/2) + 0.5 (defaults w_d = w_o = 0.5).
+  EXPECT_NEAR(score(*s, c, sample(0, {0.2, 0.2, 0.3}, rz(40)))[0], 0.5 * std::exp(-0.5) + 0.5, 1e-12);
+  // at the grasp, misaligned by A = 30 deg about any axis: 0.5 + 0.5 * exp(-1/2).
+  const Eigen::Quaterniond tilted = rz(40) * Eigen::Quaterniond(Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitX()));
+  EXPECT_NEAR(score(*s, c, sample(0, {0.1, 0.2, 0.3}, tilted))[0], 0.5 + 0.5 * std::exp(-0.5), 1e-9);
+}
+
+TEST(DistanceOrientation, FallsMonotonicallyWithDistanceAndWithMisalignment) {
+  const auto s = make_distance_orientation(json::object());
+  const std::vector<IntentCandidate> c{candidate(0, 0, Eigen::Vector3d::Zero())};
+  double last = 2.0;
+  for (double d = 0.0; d <= 0.5; d += 0.01) {
+    const double v = score(*s, c, sample(0, Eigen::Vector3d(d, -d, 0.5 * d)))[0];
+    EXPECT_LT(v, last) << "d " << d;
+    last = v;
+  }
+  last = 2.0;
+  for (double a = 0.0; a <= 180.0; a += 5.0) {
+    const double v = score(*s, c, sample(0, Eigen::Vector3d::Zero(), rz(a)))[0];
+    EXPECT_LT(v, last) << "angle " << a;
+    last = v;
+  }
+}
+
+TEST(DistanceOrientation, WeightsSelectTheTerms) {
+  const auto position_only = make_distance_orientation({{"orientation_weight", 0.0}});
+  const std::vector<IntentCandidate> c{candidate(0, 0, Eigen::Vector3d::Zero())};
+  EXPECT_NEAR(score(*position_only, c, sample(0, Eigen::Vector3d::Zero(), rz(120)))[0], 1.0, 1e-12);
+  const auto orientation_only = make_distance_orientation({{"distance_weight", 0.0}});
+  EXPECT_NEAR(score(*orientation_only, c, sample(0, {3, 0, 0}))[0], 1.0, 1e-12);
+}
+
+TEST(DistanceOrientation, FactoryNamesTheBadKey) {
+  EXPECT_THAT([] { (void)make_distance_orientation({{"length_scale", 0.0}}); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("`distance_orientation.length_scale`")));
+  EXPECT_THAT([] { (void)make_distance_orientation({{"distance_weight", 0.0}, {"orientation_weight", 0.0}}); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("orientation_weight")));
+}
+
+// ---- goal_inference ----------------------------------------------------------------------------
+
+struct Run {
+  std::vector<std::vector<double>> confidences;
+};
+
+Run run(const IntentScorer& s, const std::vector<IntentCandidate>& c,
+        const std::vector<EndEffectorSample>& xs) {
+  std::vector<double> state(s.state_size() * c.size()), out(c.size());
+  s.reset(c.data(), c.size(), state.data());
+  Run r;
+  for (std::size_t i = 0; i < xs.size(); ++i) {
+    s.update(xs[i], i ? &xs[i - 1] : nullptr, c.data(), c.size(), state.data(), out.data());
+    r.confidences.push_back(out);
+  }
+  return r;
+}
+
+std::vector<EndEffectorSample> line(const Eigen::Vector3d& a, const Eigen::Vector3d& b, int steps,
+                                    double t0 = 0.0) {
+  std::vector<EndEffectorSample> xs;
+  for (int i = 0; i <= steps; ++i) xs.push_back(sample(t0 + 0.02 * i, a + (b - a) * (double(i) / steps)));
+  return xs;
+}
+
+TEST(GoalInference, PosteriorOfTheGoalBeingApproachedRisesMonotonically) {
+  const auto s = make_goal_inference(json::object());
+  const std::vector<IntentCandidate> c{candidate(0, 0, {0.3, 0, 0}), candidate(1, 0, {-0.3, 0, 0}),
+                                       candidate(2, 0, {0, 0.3, 0})};
+  const Run r = run(*s, c, line({0, -0.3, 0.2}, {0.3, 0, 0}, 50));
+  for (std::size_t i = 1; i < r.confidences.size(); ++i) {
+    EXPECT_GT(r.confidences[i][0], r.confidences[i - 1][0]) << "step " << i;
+    double sum = 0.0;
+    for (double v : r.confidences[i]) sum += v;
+    EXPECT_NEAR(sum, 1.0, 1e-12);  // a posterior
+  }
+  EXPECT_GT(r.confidences.back()[0], 0.99);
+}
+
+TEST(GoalInference, MotionTowardNeitherOfTwoSymmetricGoalsLeavesThemEqual) {
+  const auto s = make_goal_inference(json::object());
+  const std::vector<IntentCandidate> c{candidate(0, 0, {0.2, 0, 0}), candidate(1, 0, {-0.2, 0, 0})};
+  const Run r = run(*s, c, line({0, 0.4, 0.3}, {0, 0.0, 0.1}, 40));
+  for (const auto& v : r.confidences) EXPECT_NEAR(v[0], v[1], 1e-9);
+}
+
+TEST(GoalInference, StoppingAtTheNearerOfTwoCollinearGoalsSelectsIt) {
+  // Progress alone cannot tell A from B behind it (same progress); the proximity term does.
+  const auto s = make_goal_inference(json::object());
+  const std::vector<IntentCandidate> c{candidate(0, 0, {0.2, 0, 0}), candidate(1, 0, {0.4, 0, 0})};
+  const Run r = run(*s, c, line({0, 0, 0}, {0.2, 0, 0}, 40));
+  EXPECT_GT(r.confidences.back()[0], 0.8);
+}
+
+TEST(GoalInference, AChangeOfMindIsFollowed) {
+  const auto s = make_goal_inference(json::object());
+  const std::vector<IntentCandidate> c{candidate(0, 0, {0.3, 0, 0}), candidate(1, 0, {-0.3, 0, 0})};
+  std::vector<EndEffectorSample> xs = line({0, 0.3, 0}, {0.25, 0.05, 0}, 40);
+  const std::vector<EndEffectorSample> back = line({0.25, 0.05, 0}, {-0.3, 0, 0}, 60, xs.back().t + 0.02);
+  const Run first = run(*s, c, xs);
+  EXPECT_GT(first.confidences.back()[0], 0.99);
+  xs.insert(xs.end(), back.begin() + 1, back.end());
+  const Run r = run(*s, c, xs);
+  EXPECT_GT(r.confidences.back()[1], 0.99);
+}
+
+TEST(GoalInference, OrientationProgressSeparatesGoalsAtOnePosition) {
+  const auto s = make_goal_inference(json::object());
+  const std::vector<IntentCandidate> c{candidate(0, 0, {0.2, 0, 0}, rz(0)),
+                                       candidate(0, 1, {0.2, 0, 0}, rz(90))};
+  std::vector<EndEffectorSample> xs;
+  for (int i = 0; i <= 40; ++i) {
+    xs.push_back(sample(0.02 * i, Eigen::Vector3d(0.2 * i / 40.0, 0, 0), rz(45.0 + 45.0 * i / 40.0)));
+  }
+  const Run r = run(*s, c, xs);
+  EXPECT_GT(r.confidences.back()[1], 0.9);
+}
+
+TEST(GoalInference, FactoryNamesTheBadKey) {
+  EXPECT_THAT([] { (void)make_goal_inference({{"rationality", -1.0}}); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("`goal_inference.rationality`")));
+}
+
+// ---- tracker -----------------------------------------------------------------------------------
+
+// A scorer that reads its two confidences off the sample: c0 = x, c1 = 1 - x.
+class XScorer final : public IntentScorer {
+ public:
+  const std::string& name() const override { return name_; }
+  std::size_t state_size() const override { return 0; }
+  void reset(const IntentCandidate*, std::size_t, double*) const override {}
+  void update(const EndEffectorSample& s, const EndEffectorSample*, const IntentCandidate*,
+              std::size_t n, double*, double* c) const override {
+    if (n == 2) {
+      c[0] = s.position.x();
+      c[1] = 1.0 - s.position.x();
+    }
+  }
+
+ private:
+  std::string name_ = "x";
+};
+
+std::vector<IntentCandidate> two() {
+  return {candidate(0, 0, Eigen::Vector3d::Zero()), candidate(1, 0, Eigen::Vector3d::Zero())};
+}
+
+TEST(IntentTracker, MarginKeepsGStarFromFlickering) {
+  IntentTrackerOptions o;
+  o.switch_margin = 0.1;
+  IntentTracker t(two(), std::make_shared<XScorer>(), o);
+  EXPECT_EQ(t.best(), -1);
+  ASSERT_TRUE(t.update(sample(0.0, {0.6, 0, 0})));
+  EXPECT_EQ(t.best(), 0);
+  EXPECT_NEAR(t.certainty(), 0.6, 1e-12);
+  ASSERT_TRUE(t.update(sample(0.1, {0.47, 0, 0})));  // 0.53 leads 0.47 by 0.06 < 0.1
+  EXPECT_EQ(t.best(), 0);
+  ASSERT_TRUE(t.update(sample(0.2, {0.52, 0, 0})));
+  ASSERT_TRUE(t.update(sample(0.3, {0.46, 0, 0})));
+  EXPECT_EQ(t.best(), 0);
+  ASSERT_TRUE(t.update(sample(0.4, {0.44, 0, 0})));  // leads by 0.12 > 0.1
+  EXPECT_EQ(t.best(), 1);
+
+  o.switch_margin = 0.0;
+  IntentTracker plain(two(), std::make_shared<XScorer>(), o);
+  plain.update(sample(0.0, {0.6, 0, 0}));
+  plain.update(sample(0.1, {0.49, 0, 0}));
+  EXPECT_EQ(plain.best(), 1);
+}
+
+TEST(IntentTracker, DwellTimeRequiresAContinuousLead) {
+  IntentTrackerOptions o;
+  o.switch_margin = 0.1;
+  o.switch_dwell_s = 0.5;
+  IntentTracker t(two(), std::make_shared<XScorer>(), o);
+  t.update(sample(0.0, {0.9, 0, 0}));
+  t.update(sample(1.0, {0.2, 0, 0}));
+  t.update(sample(1.4, {0.2, 0, 0}));
+  EXPECT_EQ(t.best(), 0);
+  t.update(sample(1.45, {0.5, 0, 0}));  // the lead is broken: the clock restarts
+  t.update(sample(1.6, {0.2, 0, 0}));
+  t.update(sample(2.0, {0.2, 0, 0}));
+  EXPECT_EQ(t.best(), 0);
+  t.update(sample(2.1, {0.2, 0, 0}));
+  EXPECT_EQ(t.best(), 1);
+}
+
+TEST(IntentTracker, ResetReplaysIdentically) {
+  const Detection d = two_object_detection();
+  IntentTracker t(d, make_goal_inference(json::object()));
+  const std::vector<EndEffectorSample> xs = line({0, 0.4, 0.4}, {0.2, 0.05, 0.1}, 30);
+  for (const auto& x : xs) t.update(x);
+  const std::vector<double> first = t.confidences();
+  const int best = t.best();
+  t.reset();
+  EXPECT_EQ(t.best(), -1);
+  EXPECT_EQ(t.accepted(), 0u);
+  for (double v : t.confidences()) EXPECT_EQ(v, 0.0);
+  for (const auto& x : xs) t.update(x);
+  EXPECT_EQ(t.best(), best);
+  EXPECT_EQ(t.confidences(), first);
+}
+
+TEST(IntentTracker, EmptyDetectionHasNoGStar) {
+  IntentTracker t(Detection{}, make_distance_orientation(json::object()));
+  EXPECT_EQ(t.size(), 0u);
+  EXPECT_TRUE(t.update(sample(0, {0, 0, 0})));
+  EXPECT_EQ(t.best(), -1);
+  EXPECT_EQ(t.certainty(), 0.0);
+}
+
+TEST(IntentTracker, RejectsNonFiniteOrOutOfOrderSamplesAndKeepsItsState) {
+  IntentTracker t(two(), std::make_shared<XScorer>());
+  ASSERT_TRUE(t.update(sample(1.0, {0.7, 0, 0})));
+  std::string why;
+  EXPECT_FALSE(t.update(sample(2.0, {kNaN, 0, 0}), &why));
+  EXPECT_THAT(why, HasSubstr("position"));
+  EXPECT_FALSE(t.update(sample(kNaN, {0.1, 0, 0}), &why));
+  EXPECT_THAT(why, HasSubstr("time"));
+  EndEffectorSample zero_q = sample(2.0, {0.1, 0, 0});
+  zero_q.orientation.coeffs().setZero();
+  EXPECT_FALSE(t.update(zero_q, &why));
+  EXPECT_THAT(why, HasSubstr("zero length"));
+  EndEffectorSample nan_q = sample(2.0, {0.1, 0, 0});
+  nan_q.orientation.w() = kNaN;
+  EXPECT_FALSE(t.update(nan_q, &why));
+  EXPECT_FALSE(t.update(sample(0.5, {0.1, 0, 0}), &why));
+  EXPECT_THAT(why, HasSubstr("backwards"));
+  EXPECT_EQ(t.accepted(), 1u);
+  EXPECT_EQ(t.best(), 0);
+  EXPECT_NEAR(t.confidences()[0], 0.7, 1e-12);
+}
+
+TEST(IntentTracker, NormalisesTheQuaternion) {
+  IntentTracker t({candidate(0, 0, Eigen::Vector3d::Zero(), rz(30))},
+                  make_distance_orientation({{"distance_weight", 0.0}}));
+  EndEffectorSample s = sample(0, Eigen::Vector3d::Zero(), rz(30));
+  s.orientation.coeffs() *= 7.0;
+  ASSERT_TRUE(t.update(s));
+  EXPECT_NEAR(t.confidences()[0], 1.0, 1e-12);
+}
+
+TEST(IntentTracker, CandidatesSkipUnfitGraspsUnlessAsked) {
+  const Detection d = two_object_detection();
+  const auto fit = intent_candidates(d, false);
+  ASSERT_EQ(fit.size(), 3u);
+  EXPECT_EQ(fit[1].object, 0);
+  EXPECT_EQ(fit[1].grasp, 1);
+  EXPECT_NEAR(rotation_angle(fit[1].orientation, rz(90)), 0.0, 1e-9);
+  EXPECT_EQ(intent_candidates(d, true).size(), 4u);
+  EXPECT_THROW(IntentTracker(d, nullptr), std::invalid_argument);
+}
+
+// ---- loading through the registry ---------------------------------------------------------------
+
+TEST(IntentScorerPlugin, StaticDescriptorsPassTheRegistryChecks) {
+  PluginRegistry registry;
+  registry.add_static(distance_orientation_descriptor());
+  registry.add_static(goal_inference_descriptor());
+  const PluginInfo info = registry.find(PluginKind::kIntentScorer, "goal_inference");
+  EXPECT_EQ(info.file, "<static>");
+  EXPECT_STREQ(to_string(info.kind), "intent_scorer");
+  const auto s = make_intent_scorer(registry, "distance_orientation", json::object());
+  EXPECT_EQ(s->name(), "distance_orientation");
+  EXPECT_THAT([&] { (void)make_intent_scorer(registry, "goal_inference", {{"rationality", -2}}, "x.yaml"); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("goal_inference.rationality")));
+
+  PluginDescriptor broken = *goal_inference_descriptor();
+  broken.name = "broken";
+  broken.make_intent_scorer = nullptr;
+  EXPECT_THAT([&] { registry.add_static(&broken); },
+              ::testing::ThrowsMessage<PluginError>(HasSubstr("null make_intent_scorer factory")));
+  PluginDescriptor wrong_factory = *goal_inference_descriptor();
+  wrong_factory.name = "wrong";
+  wrong_factory.make_intent_scorer = nullptr;
+  wrong_factory.make_robot_adapter = [](const json&) -> std::unique_ptr<RobotAdapter> { return nullptr; };
+  EXPECT_THROW(registry.add_static(&wrong_factory), PluginError);
+}
+
+TEST(IntentScorerPlugin, SharedObjectsLoadFromThePluginDirectory) {
+  PluginRegistry registry;
+  for (const char* name : {"distance_orientation", "goal_inference"}) {
+    const PluginInfo info = registry.find(PluginKind::kIntentScorer, name);
+    EXPECT_THAT(info.file, HasSubstr(std::string("pg_intent_scorer_") + name + ".so"));
+    EXPECT_EQ(info.abi_version, kPluginAbiVersion);
+    EXPECT_EQ(PluginRegistry::inspect(info.file).kind, PluginKind::kIntentScorer);
+    EXPECT_EQ(make_intent_scorer(registry, name, nullptr)->name(), name);
+  }
+  EXPECT_THROW((void)registry.find(PluginKind::kIntentScorer, "no_such_scorer"), PluginError);
+}
+
+// ---- intent config -----------------------------------------------------------------------------
+
+class IntentConfigTest : public ::testing::Test {
+ protected:
+  std::string write(const std::string& name, const std::string& text) {
+    const auto dir = std::filesystem::path(PRIMGRASP_BINARY_DIR) / "tests" / "intent_tmp";
+    std::filesystem::create_directories(dir);
+    const auto p = dir / name;
+    std::ofstream(p) << text;
+    return p.string();
+  }
+  PluginRegistry registry;
+};
+
+TEST_F(IntentConfigTest, ReadsTrackerAndScorerKeys) {
+  const std::string f = write("good.yaml",
+                              "scorer: distance_orientation\ntracker: {switch_margin: 0.2, switch_dwell_s: 0.3}\n"
+                              "distance_orientation: {length_scale: 0.2}\n");
+  const IntentConfig c = load_intent_config(f, registry);
+  EXPECT_EQ(c.scorer, "distance_orientation");
+  EXPECT_DOUBLE_EQ(c.tracker.switch_margin, 0.2);
+  EXPECT_DOUBLE_EQ(c.tracker.switch_dwell_s, 0.3);
+  EXPECT_FALSE(c.tracker.include_unfit);
+  EXPECT_DOUBLE_EQ(c.scorer_config.at("length_scale").get<double>(), 0.2);
+  EXPECT_DOUBLE_EQ(c.scorer_config.at("angle_scale_deg").get<double>(), 30.0);  // default filled
+  const IntentConfig d = load_intent_config("", registry);
+  EXPECT_EQ(d.scorer, "goal_inference");
+  EXPECT_DOUBLE_EQ(d.tracker.switch_margin, 0.1);
+}
+
+TEST_F(IntentConfigTest, BadValuesAndUnknownKeysNameKeyAndLine) {
+  const std::string f = write("bad.yaml", "scorer: goal_inference\ntracker:\n  switch_margin: 2\n");
+  EXPECT_THAT([&] { (void)load_intent_config(f, registry); },
+              ::testing::ThrowsMessage<ConfigError>(
+                  ::testing::AllOf(HasSubstr("tracker.switch_margin"), HasSubstr("bad.yaml:3"))));
+  const std::string g = write("unknown.yaml", "scorer: goal_inference\ndistance_orientation: {}\n");
+  EXPECT_THAT([&] { (void)load_intent_config(g, registry); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("`distance_orientation`: unknown key")));
+  const std::string h = write("plugin.yaml", "goal_inference: {proximity: -1}\n");
+  EXPECT_THAT([&] { (void)load_intent_config(h, registry); },
+              ::testing::ThrowsMessage<ConfigError>(HasSubstr("goal_inference.proximity")));
+}
+
+// ---- detection JSON and RPY ---------------------------------------------------------------------
+
+TEST(ReadDetection, RoundTripsWhatDetectionToJsonWrites) {
+  const Detection d = two_object_detection();
+  const Detection back = detection_from_json(detection_to_json(d, false), "mem");
+  ASSERT_EQ(back.objects.size(), 2u);
+  ASSERT_EQ(back.objects[1].grasps.size(), 2u);
+  EXPECT_FALSE(back.objects[1].grasps[1].fits_gripper);
+  EXPECT_TRUE(back.objects[0].grasps[1].pose.isApprox(d.objects[0].grasps[1].pose, 1e-12));
+  EXPECT_TRUE(back.objects[0].grasps[1].g_p.isApprox(d.objects[0].grasps[1].g_p, 1e-12));
+  EXPECT_EQ(back.objects[0].primitive->type, "sphere");
+  EXPECT_EQ(intent_candidates(back, false).size(), 3u);
+}
+
+TEST(ReadDetection, ErrorsNameTheSourceAndTheKey) {
+  json j = detection_to_json(two_object_detection(), false);
+  j["objects"][1]["grasps"][0].erase("pose");
+  EXPECT_THAT([&] { (void)detection_from_json(j, "d.json"); },
+              ::testing::ThrowsMessage<InputError>(
+                  ::testing::AllOf(HasSubstr("'d.json'"), HasSubstr("`objects[1].grasps[0].pose`"))));
+  j = detection_to_json(two_object_detection(), false);
+  j["objects"][0]["grasps"][1]["pose"][2][1] = "x";
+  EXPECT_THAT([&] { (void)detection_from_json(j, "d.json"); },
+              ::testing::ThrowsMessage<InputError>(HasSubstr("`objects[0].grasps[1].pose[2][1]`")));
+  EXPECT_THROW((void)read_detection("/nonexistent/d.json"), InputError);
+}
+
+TEST(RollPitchYaw, RecoversZyxAnglesOfTheRelativeRotation) {
+  const Eigen::Quaterniond a = rz(25) * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
+  const Eigen::Quaterniond delta = Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()) *
+                                   Eigen::AngleAxisd(-20 * kDeg, Eigen::Vector3d::UnitY()) *
+                                   Eigen::AngleAxisd(10 * kDeg, Eigen::Vector3d::UnitX());
+  const Eigen::Vector3d rpy = roll_pitch_yaw_difference(a, a * delta) / kDeg;
+  EXPECT_NEAR(rpy.x(), 10.0, 1e-9);
+  EXPECT_NEAR(rpy.y(), -20.0, 1e-9);
+  EXPECT_NEAR(rpy.z(), 30.0, 1e-9);
+  EXPECT_NEAR(roll_pitch_yaw_difference(a, a).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace primgrasp
