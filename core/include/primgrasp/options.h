@@ -71,6 +71,14 @@ struct SelectionOptions {
   // it scales with the object (docs/primitives.md, chosen on synthetic objects); 0: N = neighbors.
   double radius_factor = 1.25;
   int max_points = 2000;          // larger clusters are voxel-reduced to at most this many
+  // kPaper: the primitive whose Table I band contains Delta. kCompare (docs/primitives.md): the
+  // band's primitive and those of the adjacent bands are fitted; the one whose solid explains
+  // the most points (within fit_tolerance of its surface) wins if it beats the band's choice by
+  // more than fit_margin; the band's choice wins ties.
+  enum class Method { kPaper, kCompare };
+  Method method = Method::kCompare;
+  double fit_tolerance = 0.005;   // m, a point within this of a model's surface is explained
+  double fit_margin = 0.1;        // fraction of the cluster an alternative must win by
 };
 
 }  // namespace primgrasp

@@ -27,7 +27,7 @@ namespace primgrasp {
 class Primitive;
 class RobotAdapter;
 
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+inline constexpr std::uint32_t kPluginAbiVersion = 2;  // 2: Primitive::surface_distances
 
 enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2 };
 PRIMGRASP_EXPORT const char* to_string(PluginKind kind);  // "primitive", "robot"

@@ -3,6 +3,9 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
+
+#include <Eigen/Core>
 
 #include "primgrasp/export.h"
 #include "primgrasp/types.h"
@@ -39,6 +42,16 @@ class PRIMGRASP_EXPORT Primitive {
   virtual FitResult fit(const Cluster& cluster, const FitContext& context) const = 0;
   // The grasp strategy for this primitive's models; lives as long as the primitive.
   virtual const GraspStrategy& grasp_strategy() const = 0;
+
+  // Fit comparison (selection.method `compare`, docs/primitives.md): the unsigned distance, m,
+  // from each point to the surface of the solid that `model` (a model fit() returned) describes
+  // -- the closed shape, caps and faces included, not only the part the fit used -- so the
+  // core can ask which of several fitted primitives explains a cluster best without knowing
+  // their parameters. One finite value >= 0 per point, in order. Const and thread-safe.
+  // The default returns an empty vector: the primitive then does not take part in the
+  // comparison and is chosen by its Delta band alone (Table I).
+  virtual std::vector<double> surface_distances(const PrimitiveModel& model,
+                                                const std::vector<Eigen::Vector3d>& points) const;
 };
 
 }  // namespace primgrasp

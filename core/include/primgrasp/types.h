@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -119,6 +120,10 @@ struct DetectedObject {
   std::size_t num_points = 0;                // points after outlier removal and smoothing
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // base frame
   double delta = kNaN;                       // Eq. (5); NaN when not computed
+  std::string band;                          // the primitive whose Table I band holds delta
+  // selection.method compare: per fitted candidate, the fraction of the cluster within
+  // selection.fit_tolerance of its surface (-1: its fit failed); empty with method paper
+  std::vector<std::pair<std::string, double>> explained;
   std::optional<PrimitiveModel> primitive;   // absent when no primitive was fitted
   std::string no_primitive_reason;           // non-empty exactly when `primitive` is absent
   std::vector<Grasp> grasps;

@@ -10,4 +10,10 @@ Primitive::~Primitive() = default;
 GraspStrategy::~GraspStrategy() = default;
 RobotAdapter::~RobotAdapter() = default;
 
+// Not taking part in the fit comparison unless a plugin says how far points are from its model.
+std::vector<double> Primitive::surface_distances(const PrimitiveModel&,
+                                                 const std::vector<Eigen::Vector3d>&) const {
+  return {};
+}
+
 }  // namespace primgrasp

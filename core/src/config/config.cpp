@@ -144,6 +144,11 @@ void apply_core(const json& j, DeploymentConfig& c) {
   c.selection.min_points = se["min_points"].get<int>();
   c.selection.radius_factor = se["radius_factor"].get<double>();
   c.selection.max_points = se["max_points"].get<int>();
+  c.selection.method = se["method"].get<std::string>() == "paper"
+                           ? SelectionOptions::Method::kPaper
+                           : SelectionOptions::Method::kCompare;
+  c.selection.fit_tolerance = se["fit_tolerance"].get<double>();
+  c.selection.fit_margin = se["fit_margin"].get<double>();
   c.primitives = j["primitives"].get<std::vector<std::string>>();
   c.robot = j["robot"].get<std::string>();
 }

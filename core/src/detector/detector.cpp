@@ -1,5 +1,6 @@
 #include "primgrasp/detector.h"
 
+#include <algorithm>
 #include <chrono>
 #include <utility>
 
@@ -44,6 +45,21 @@ struct Detector::Impl {
   std::vector<std::pair<std::string, Band>> bands;      // same order
   std::shared_ptr<RobotAdapter> robot;
 
+  // The candidates of selection.method compare: the band's primitive, then those whose bands
+  // touch it (the bands tile [0, 1], so the neighbours end at its lo or start at its hi).
+  std::vector<int> candidates(int chosen) const {
+    std::vector<int> out{chosen};
+    if (config.selection.method != SelectionOptions::Method::kCompare) return out;
+    const Band& b = bands[static_cast<std::size_t>(chosen)].second;
+    for (std::size_t i = 0; i < bands.size(); ++i) {
+      if (static_cast<int>(i) == chosen) continue;
+      if (bands[i].second.hi == b.lo || bands[i].second.lo == b.hi) {
+        out.push_back(static_cast<int>(i));
+      }
+    }
+    return out;
+  }
+
   // Steps 5 and 6 of the pipeline for one cluster (Sec. IV).
   void detect_object(const Cluster& cluster, DetectedObject& object,
                      std::vector<StageTiming>& timings) const {
@@ -61,13 +77,52 @@ struct Detector::Impl {
       object.no_primitive_reason = "no primitive claims delta " + std::to_string(sv.delta);
       return;
     }
-    const Primitive& primitive = *primitives[static_cast<std::size_t>(chosen)];
+    object.band = bands[static_cast<std::size_t>(chosen)].first;
 
-    t0 = Clock::now();
     FitContext context;
     context.seed = config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
-    FitResult fit = primitive.fit(cluster, context);
-    add_time(timings, "fit_" + primitive.type(), ms_since(t0));
+    const bool compare = config.selection.method == SelectionOptions::Method::kCompare;
+    // Fit every candidate; with compare, score each by the share of the cluster its solid
+    // explains (docs/primitives.md). The band's choice is first and keeps ties.
+    int best = -1;                // index into `candidates`
+    double best_explained = -1.0;
+    std::vector<FitResult> fits;
+    const std::vector<int> cands = candidates(chosen);
+    for (std::size_t c = 0; c < cands.size(); ++c) {
+      const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[c])];
+      t0 = Clock::now();
+      fits.push_back(primitive.fit(cluster, context));
+      add_time(timings, "fit_" + primitive.type(), ms_since(t0));
+      const FitResult& fit = fits.back();
+      if (!compare) break;
+      double explained = -1.0;
+      if (fit.status.ok()) {
+        t0 = Clock::now();
+        const std::vector<double> d = primitive.surface_distances(fit.model, cluster.points);
+        add_time(timings, "selection", ms_since(t0));
+        if (d.size() != cluster.points.size()) {  // opts out of the comparison
+          if (c == 0) break;                       // the band's choice then stands
+          continue;
+        }
+        const auto within = std::count_if(d.begin(), d.end(), [&](double v) {
+          return v <= config.selection.fit_tolerance;
+        });
+        explained = static_cast<double>(within) / static_cast<double>(d.size());
+      }
+      object.explained.emplace_back(primitive.type(), explained);
+      if (c == 0) {
+        best = 0;
+        best_explained = explained;
+      } else if (explained >= 0.0 &&
+                 (best_explained < 0.0 ||
+                  explained > best_explained + config.selection.fit_margin)) {
+        best = static_cast<int>(c);
+        best_explained = explained;
+      }
+    }
+    if (best < 0) best = 0;
+    const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[best])];
+    FitResult& fit = fits[static_cast<std::size_t>(best)];
     if (!fit.status.ok()) {
       object.no_primitive_reason = primitive.type() + " fit failed (" +
                                    to_string(fit.status.code) + "): " + fit.status.message;

@@ -58,6 +58,12 @@ json detection_to_json(const Detection& d, bool with_indices) {
              {"num_points", o.num_points},
              {"centroid", vec(o.centroid)},
              {"delta", number(o.delta)}};
+    if (!o.band.empty()) obj["band"] = o.band;
+    if (!o.explained.empty()) {
+      json explained = json::object();
+      for (const auto& [name, fraction] : o.explained) explained[name] = number(fraction);
+      obj["explained"] = std::move(explained);
+    }
     if (with_indices) obj["indices"] = o.indices;
     if (o.primitive) {
       obj["primitive"] = primitive_json(*o.primitive);

@@ -136,6 +136,34 @@ class BoxPrimitive final : public Primitive {
   Band band() const override { return options_.band; }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
 
+  // The distance to the surface of the oriented bounding box (CGAL, obb_*): the box the paper's
+  // planes bound, back faces included.
+  std::vector<double> surface_distances(const PrimitiveModel& model,
+                                        const std::vector<Eigen::Vector3d>& points) const override {
+    auto values = [&](const char* name, std::size_t size) -> const std::vector<double>* {
+      for (const NamedParam& p : model.params) {
+        if (p.name == name) return p.values.size() == size ? &p.values : nullptr;
+      }
+      return nullptr;
+    };
+    const std::vector<double>* c = values("obb_center", 3);
+    const std::vector<double>* ax = values("obb_axes", 9);
+    const std::vector<double>* ext = values("obb_extents", 3);
+    if (c == nullptr || ax == nullptr || ext == nullptr) return {};
+    const Eigen::Vector3d center((*c)[0], (*c)[1], (*c)[2]);
+    Eigen::Matrix3d axes;  // rows: the box's axes
+    for (int r = 0; r < 3; ++r)
+      for (int k = 0; k < 3; ++k) axes(r, k) = (*ax)[static_cast<std::size_t>(3 * r + k)];
+    const Eigen::Vector3d half = 0.5 * Eigen::Vector3d((*ext)[0], (*ext)[1], (*ext)[2]);
+    std::vector<double> d;
+    d.reserve(points.size());
+    for (const Eigen::Vector3d& p : points) {
+      const Eigen::Vector3d out = (axes * (p - center)).cwiseAbs() - half;  // > 0: outside
+      d.push_back(out.maxCoeff() <= 0.0 ? -out.maxCoeff() : out.cwiseMax(0.0).norm());
+    }
+    return d;
+  }
+
   FitResult fit(const Cluster& cluster, const FitContext& context) const override {
     FitResult result;
     result.status = fit_into(cluster, context, result.model);

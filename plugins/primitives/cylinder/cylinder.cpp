@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "common/schema_defaults.h"
+#include "model_params.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
 
@@ -122,6 +123,34 @@ class CylinderPrimitive final : public Primitive {
     return fit_cylinder(cluster, options_, context.seed);
   }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
+  // The distance to the closed cylinder of the model (Fig. 5): radius c_r around the axis
+  // through c_c, caps at c_c -/+ c_h / 2 along it -- so a visible lid counts, a handle does not.
+  std::vector<double> surface_distances(const PrimitiveModel& model,
+                                        const std::vector<Eigen::Vector3d>& points) const override {
+    using namespace cylinder_detail;
+    const Eigen::Vector3d axis = vec3_param(model, "axis");
+    const Eigen::Vector3d c_c = vec3_param(model, "point");
+    const double radius = scalar_param(model, "radius");
+    const double half = 0.5 * scalar_param(model, "height");
+    if (!(axis.allFinite() && axis.norm() > 0.5 && c_c.allFinite() && radius > 0.0 &&
+          half >= 0.0)) {
+      return {};
+    }
+    const Eigen::Vector3d a = axis.normalized();
+    std::vector<double> d;
+    d.reserve(points.size());
+    for (const Eigen::Vector3d& p : points) {
+      const double t = (p - c_c).dot(a);
+      const double rho = (p - c_c - t * a).norm();
+      const double out_r = rho - radius, out_t = std::abs(t) - half;  // > 0: outside
+      if (out_r <= 0.0 && out_t <= 0.0) {
+        d.push_back(std::min(-out_r, -out_t));
+      } else {
+        d.push_back(std::hypot(std::max(out_r, 0.0), std::max(out_t, 0.0)));
+      }
+    }
+    return d;
+  }
 
  private:
   const std::string type_ = "cylinder";

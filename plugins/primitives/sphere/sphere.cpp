@@ -106,6 +106,18 @@ class Sphere final : public Primitive {
     return sphere_detail::fit_sphere(cluster.points, options_, context.seed);
   }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
+  // | |p - s_c| - s_r |: the distance to the sphere's surface.
+  std::vector<double> surface_distances(const PrimitiveModel& model,
+                                        const std::vector<Eigen::Vector3d>& points) const override {
+    const std::vector<double>* c = param(model, "center");
+    const std::vector<double>* r = param(model, "radius");
+    if (c == nullptr || c->size() != 3 || r == nullptr || r->size() != 1) return {};
+    const Eigen::Vector3d center((*c)[0], (*c)[1], (*c)[2]);
+    std::vector<double> d;
+    d.reserve(points.size());
+    for (const Eigen::Vector3d& p : points) d.push_back(std::abs((p - center).norm() - (*r)[0]));
+    return d;
+  }
 
  private:
   const std::string type_ = "sphere";

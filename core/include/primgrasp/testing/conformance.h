@@ -103,6 +103,9 @@ struct Tolerances {
   double grasp_distance = 0.01;
   double rotation = 1e-6;  // max |R^T R - I| entry and |det R - 1| of every pose
   double length = 1e-6;    // m: | |g1 - g2| - Omega |, |(g1 + g2)/2 - g'_p|, ...
+  // m: the median Primitive::surface_distances of a good sample's inliers (they lie on the
+  // fitted surface, up to the plugin's inlier distance).
+  double surface_distance = 0.01;
 };
 
 // Everything the kit needs about one plugin.
@@ -207,7 +210,7 @@ inline Sample sample_from_json(const nlohmann::json& j) {
 }
 
 // One entry of the case list: {name, kind: primitive|robot, config, samples: [...],
-// tolerances: {grasp_distance, rotation, length}, robot, robot_config, seed, threads,
+// tolerances: {grasp_distance, rotation, length, surface_distance}, robot, robot_config, seed, threads,
 // expect_grasps}. Throws std::invalid_argument naming the key.
 inline PluginCase case_from_json(const nlohmann::json& j) {
   PluginCase c;
@@ -236,6 +239,7 @@ inline PluginCase case_from_json(const nlohmann::json& j) {
     c.tolerances.grasp_distance = t.value("grasp_distance", c.tolerances.grasp_distance);
     c.tolerances.rotation = t.value("rotation", c.tolerances.rotation);
     c.tolerances.length = t.value("length", c.tolerances.length);
+    c.tolerances.surface_distance = t.value("surface_distance", c.tolerances.surface_distance);
   }
   for (const nlohmann::json& d : j.value("degenerate_may_fit", nlohmann::json::array())) {
     c.degenerate_may_fit.push_back(d.get<std::string>());
@@ -551,6 +555,30 @@ inline CheckResult check_sample(const Primitive& p, const RobotAdapter& robot, c
     return r;
   }
   r.merge(check_model(o.fit, p, c), "model: ");
+  // Fit comparison (optional): one finite distance >= 0 per point, the inliers near the surface.
+  const std::vector<double> dist = p.surface_distances(o.fit.model, c.points);
+  if (!dist.empty()) {
+    if (dist.size() != c.points.size()) {
+      r.fail("surface_distances: " + std::to_string(dist.size()) + " values for " +
+             std::to_string(c.points.size()) + " points");
+    } else if (!std::all_of(dist.begin(), dist.end(),
+                            [](double v) { return std::isfinite(v) && v >= 0.0; })) {
+      r.fail("surface_distances: a value is not finite and >= 0");
+    } else if (!o.fit.model.inliers.empty()) {
+      std::vector<double> in;
+      for (int i : o.fit.model.inliers) {
+        if (i >= 0 && static_cast<std::size_t>(i) < dist.size()) in.push_back(dist[i]);
+      }
+      if (!in.empty()) {
+        std::nth_element(in.begin(), in.begin() + in.size() / 2, in.end());
+        const double median = in[in.size() / 2];
+        if (median > pc.tolerances.surface_distance) {
+          r.fail("surface_distances: the inliers' median distance " + std::to_string(median) +
+                 " m exceeds " + std::to_string(pc.tolerances.surface_distance));
+        }
+      }
+    }
+  }
   if (pc.expect_grasps && o.grasps.empty()) r.fail("no grasp");
   std::vector<std::string> labels;
   for (const Grasp& g : o.grasps) {
