@@ -28,7 +28,8 @@ class Primitive;
 class RobotAdapter;
 class IntentScorer;
 
-// 2: the intent_scorer kind (IntentScorer, make_intent_scorer).
+// 2: the intent_scorer kind (IntentScorer, make_intent_scorer) and
+//    Primitive::surface_distances (selection by comparing fits).
 inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2, kIntentScorer = 3 };

@@ -12,4 +12,10 @@ GraspStrategy::~GraspStrategy() = default;
 RobotAdapter::~RobotAdapter() = default;
 IntentScorer::~IntentScorer() = default;
 
+// Not taking part in the fit comparison unless a plugin says how far points are from its model.
+std::vector<double> Primitive::surface_distances(const PrimitiveModel&,
+                                                 const std::vector<Eigen::Vector3d>&) const {
+  return {};
+}
+
 }  // namespace primgrasp
