@@ -8,6 +8,7 @@
 #include <CLI/CLI.hpp>
 
 #include "commands.h"
+#include "eval/eval_command.h"
 #include "primgrasp/error.h"
 
 int main(int argc, char** argv) {
@@ -44,6 +45,8 @@ int main(int argc, char** argv) {
   CLI::App* summary_cmd = app.add_subcommand("summary", "print a short summary of a detection JSON");
   summary_cmd->add_option("detection", summary_file, "detection JSON")->required();
 
+  primgrasp::eval::EvalCommand eval(app);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -64,6 +67,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return run_config_check(config_file);
     if (*default_cmd) return run_config_default();
     if (*summary_cmd) return run_summary(summary_file);
+    if (eval.selected()) return eval.run();
   } catch (const primgrasp::ConfigError& e) {
     std::cerr << "primgrasp: config error: " << e.what() << "\n";
     return kExitUsage;

@@ -1,0 +1,47 @@
+// `primgrasp eval classify|grasps|scenes|report` (docs/eval.md): registration with the CLI.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace CLI {
+class App;
+}
+
+namespace primgrasp::eval {
+
+struct EvalArgs {
+  std::string catalogue;  // empty: the in-tree catalogue
+  std::string data_dir;   // empty: ../shared/data of the source tree
+  std::string config;     // deployment YAML; empty: defaults
+  std::string output;     // directory for JSON/CSV/SVG (report: where results.md goes)
+  std::string expect;     // scenes: box | cylinder, overrides the mOSD subset
+  std::vector<std::string> objects;
+  std::vector<std::string> files;
+  std::string command_line;
+  int runs = 10;
+  int threads = 2;
+};
+
+int run_eval_catalogue(const EvalArgs& args, bool classify_table, bool grasp_table);
+int run_eval_scenes(const EvalArgs& args);
+int run_eval_report(const EvalArgs& args);
+
+// Adds the `eval` subcommand to `app`; after parsing, `selected()` says whether it was given
+// and `run()` executes it (throws the exceptions of primgrasp/error.h).
+class EvalCommand {
+ public:
+  explicit EvalCommand(CLI::App& app);
+  bool selected() const;
+  int run();
+
+ private:
+  EvalArgs args_;
+  CLI::App* eval_ = nullptr;
+  CLI::App* classify_ = nullptr;
+  CLI::App* grasps_ = nullptr;
+  CLI::App* scenes_ = nullptr;
+  CLI::App* report_ = nullptr;
+};
+
+}  // namespace primgrasp::eval

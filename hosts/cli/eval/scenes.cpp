@@ -1,0 +1,155 @@
+// `eval scenes`: labelled real clouds in the mOSD format (docs/eval.md).
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <regex>
+#include <set>
+
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_types.h>
+
+#include "eval.h"
+#include "primgrasp/config.h"
+#include "primgrasp/detector.h"
+#include "primgrasp/error.h"
+#include "primgrasp/io.h"
+#include "primgrasp/registry.h"
+
+namespace primgrasp::eval {
+
+std::string mosd_subset(const std::string& file) {
+  static const std::regex number("learn([0-9]+)\\.pcd$");
+  std::smatch m;
+  const std::string name = std::filesystem::path(file).filename().string();
+  if (!std::regex_search(name, m, number)) return "";
+  const int n = std::stoi(m[1]);
+  if (n >= 0 && n <= 16) return "box";
+  if (n >= 33 && n <= 44) return "cylinder";
+  return "";  // 17-24 stacked, 25-32 occluded: no class check
+}
+
+namespace {
+
+// Object id -> indices of its finite points (id = label / 10 for labels >= 10).
+std::map<int, std::vector<int>> labelled_objects(const PointCloud& cloud) {
+  std::map<int, std::vector<int>> objects;
+  for (std::size_t i = 0; i < cloud.size(); ++i) {
+    if (cloud.labels[i] >= 10 && cloud.points[i].allFinite()) {
+      objects[static_cast<int>(cloud.labels[i] / 10)].push_back(static_cast<int>(i));
+    }
+  }
+  return objects;
+}
+
+// Whether any point of `object` lies within `tolerance` of a point of another labelled object:
+// such objects are touching (stacked ones included) and one Euclidean clustering cluster.
+bool touches_another(const PointCloud& cloud, const std::vector<int>& object,
+                     const std::map<int, std::vector<int>>& all, int id, double tolerance) {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr others(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& [other_id, indices] : all) {
+    if (other_id == id) continue;
+    for (int i : indices) {
+      const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
+      others->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    }
+  }
+  if (others->empty()) return false;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(others);
+  std::vector<int> k(1);
+  std::vector<float> d2(1);
+  const float limit = static_cast<float>(tolerance * tolerance);
+  for (int i : object) {
+    const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
+    if (tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, k, d2) > 0 && d2[0] < limit) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+std::vector<SceneResult> run_scenes(const SceneRunOptions& options) {
+  if (!options.expect.empty() && options.expect != "box" && options.expect != "cylinder" &&
+      options.expect != "sphere") {
+    throw ConfigError("--expect: expected one of box, cylinder, sphere, got '" + options.expect + "'");
+  }
+  PluginRegistry registry;
+  const DeploymentConfig config =
+      options.config.empty() ? default_config(registry) : load_config(options.config, registry);
+  const Detector detector(config, registry);
+  std::vector<SceneResult> results;
+  for (const std::string& file : options.files) {
+    SceneResult s;
+    s.file = file;
+    s.expect = options.expect.empty() ? mosd_subset(file) : options.expect;
+    s.cloud = load_cloud(file);
+    if (s.cloud.labels.size() != s.cloud.size()) {
+      throw InputError("'" + file + "': no `label` field, not an mOSD-format cloud (fields label x y z rgba)");
+    }
+    const auto t0 = std::chrono::steady_clock::now();
+    s.detection = detector.detect(s.cloud, file);
+    s.detect_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    s.detected_objects = static_cast<int>(s.detection.objects.size());
+
+    // Support plane: inliers against the finite points labelled 1-9 (the table).
+    s.plane_found = s.detection.support_plane.found;
+    std::size_t table = 0, hit = 0;
+    for (std::size_t i = 0; i < s.cloud.size(); ++i) {
+      table += (s.cloud.labels[i] >= 1 && s.cloud.labels[i] <= 9 && s.cloud.points[i].allFinite()) ? 1 : 0;
+    }
+    const std::vector<int>& inliers = s.detection.support_plane.inliers;
+    for (int i : inliers) {
+      const std::uint32_t l = s.cloud.labels[static_cast<std::size_t>(i)];
+      hit += (l >= 1 && l <= 9) ? 1 : 0;
+    }
+    if (!inliers.empty()) s.plane_precision = static_cast<double>(hit) / inliers.size();
+    if (table > 0) s.plane_recall = static_cast<double>(hit) / table;
+
+    // Objects: best IoU with a detected object's indices.
+    const auto objects = labelled_objects(s.cloud);
+    for (const auto& [id, indices] : objects) {
+      SceneObjectResult o;
+      o.id = id;
+      o.points = static_cast<int>(indices.size());
+      o.touching = touches_another(s.cloud, indices, objects, id, config.clustering.tolerance);
+      const std::set<int> truth(indices.begin(), indices.end());
+      o.detected = "missed";
+      for (const DetectedObject& d : s.detection.objects) {
+        std::size_t inter = 0;
+        for (int i : d.indices) inter += truth.count(i);
+        const double uni = static_cast<double>(truth.size() + d.indices.size() - inter);
+        const double iou = uni > 0 ? inter / uni : 0.0;
+        if (iou > o.best_iou) {
+          o.best_iou = iou;
+          o.detected = d.primitive ? d.primitive->type : "none";
+        }
+      }
+      o.segmented = o.best_iou >= options.iou;
+      if (o.best_iou == 0) o.detected = "missed";
+      s.objects.push_back(o);
+    }
+    results.push_back(std::move(s));
+  }
+  return results;
+}
+
+nlohmann::json to_json(const SceneResult& s) {
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  nlohmann::json j = {{"file", s.file},
+                      {"expect", s.expect.empty() ? nlohmann::json() : nlohmann::json(s.expect)},
+                      {"support_plane", {{"found", s.plane_found},
+                                         {"precision", num(s.plane_precision)},
+                                         {"recall", num(s.plane_recall)}}},
+                      {"detected_objects", s.detected_objects},
+                      {"detect_ms", s.detect_ms}};
+  j["objects"] = nlohmann::json::array();
+  for (const SceneObjectResult& o : s.objects) {
+    j["objects"].push_back({{"id", o.id}, {"points", o.points}, {"touching", o.touching},
+                            {"best_iou", o.best_iou}, {"segmented", o.segmented},
+                            {"detected", o.detected}});
+  }
+  return j;
+}
+
+}  // namespace primgrasp::eval
