@@ -5,7 +5,7 @@ CMAKE_FLAGS ?=
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PACKAGES := $(shell grep -v '^\s*\#' cmake/debian-packages.txt)
 
-.PHONY: all build configure deps demo test install clean
+.PHONY: all build configure deps demo test eval install clean
 
 all: build
 
@@ -37,6 +37,11 @@ demo: deps build
 
 test: deps build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
+
+# The full benchmarks (docs/eval.md): reruns everything and rewrites docs/results.md.
+EVAL_RUNS ?= 5
+eval: deps build
+	$(BUILD_DIR)/bin/primgrasp eval report --runs $(EVAL_RUNS) --output docs
 
 install: build
 	cmake --install $(BUILD_DIR) --prefix $(or $(PREFIX),/usr/local)

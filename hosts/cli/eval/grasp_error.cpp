@@ -40,9 +40,9 @@ bool ideal_model(const nlohmann::json& t, const Eigen::Matrix4d& truth_to_base,
                  std::string& why) {
   const Eigen::Matrix3d M = truth_to_base.topLeftCorner<3, 3>();
   const std::string cls = t.value("class", std::string());
-  // A mesh's ideal shape is given by its class keys (docs/synth.md); analytic objects carry
-  // them directly.
-  const nlohmann::json& s = t.contains("ideal") && t["ideal"].is_object() ? t["ideal"] : t;
+  // The ideal primitive of the ground truth (`primitive`, docs/synth.md: for meshes from the
+  // oriented bounding box per class); older truth files carry the keys at the top level.
+  const nlohmann::json& s = t.contains("primitive") && t["primitive"].is_object() ? t["primitive"] : t;
   model = PrimitiveModel{};
   cluster = Cluster{};
   try {
@@ -67,8 +67,8 @@ bool ideal_model(const nlohmann::json& t, const Eigen::Matrix4d& truth_to_base,
     }
     if (s.contains("axis") && s.contains("radius") && s.contains("height")) {
       Eigen::Vector3d axis = (M * vec3(s["axis"])).normalized();
-      const bool upright = t.value("pose", std::string(std::abs(axis.z()) > 0.9 ? "upright" : "lateral")) ==
-                           "upright";
+      const std::string derived = std::abs(axis.z()) > 0.9 ? "upright" : "lateral";
+      const bool upright = t.value("pose", t.value("rest", derived)) == "upright";
       // The cylinder plugin's sign convention (docs/primitives-cylinder.md, fit step 6).
       if (upright) {
         if (axis.z() < 0) axis = -axis;
