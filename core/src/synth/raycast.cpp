@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "synth/mesh.h"
+
 namespace primgrasp::synth {
 namespace {
 
@@ -112,6 +114,75 @@ double hit_capsule(const Ray& ray, const Eigen::Vector3d& a, const Eigen::Vector
   return best;
 }
 
+double hit_annulus(const Ray& ray, const Eigen::Vector3d& p, const Eigen::Vector3d& u,
+                   double inner, double outer) {
+  const double du = ray.d.dot(u);
+  if (std::abs(du) < kTiny) return kNoHit;
+  const double t = (p - ray.o).dot(u) / du;
+  if (t <= 0.0) return kNoHit;
+  const double r2 = (ray.o + t * ray.d - p).squaredNorm();
+  return (r2 >= inner * inner && r2 <= outer * outer) ? t : kNoHit;
+}
+
+double hit_sphere_below(const Ray& ray, const Eigen::Vector3d& center, double radius, double z_max) {
+  const Eigen::Vector3d w = ray.o - center;
+  double t0, t1;
+  if (!solve_quadratic(ray.d.squaredNorm(), ray.d.dot(w), w.squaredNorm() - radius * radius, t0,
+                       t1)) {
+    return kNoHit;
+  }
+  for (double t : {t0, t1}) {
+    if (t > 0.0 && ray.o.z() + t * ray.d.z() <= z_max) return t;
+  }
+  return kNoHit;
+}
+
+double hit_ellipsoid(const Ray& ray, const Eigen::Vector3d& center, const Eigen::Matrix3d& rotation,
+                     const Eigen::Vector3d& radii) {
+  // In the frame where the ellipsoid is the unit sphere the ray keeps its parameter t.
+  const Eigen::Vector3d inv = radii.cwiseInverse();
+  const Ray unit{inv.cwiseProduct(rotation.transpose() * (ray.o - center)),
+                 inv.cwiseProduct(rotation.transpose() * ray.d)};
+  return hit_sphere(unit, Eigen::Vector3d::Zero(), 1.0);
+}
+
+namespace {
+
+// The cylinder variants: closed, open cup (open_top), tube (inner_radius > 0). The surface is
+// the union of tubes and flat rings; the nearest positive hit over them is the first surface.
+double hit_cylinder_shell(const Ray& ray, const Renderable& r) {
+  const Eigen::Vector3d axis = r.rotation.col(2);
+  const double half = r.height / 2;
+  if (r.inner_radius > 0.0) {
+    double best = std::min(hit_tube(ray, r.center, axis, r.radius, -half, half),
+                           hit_tube(ray, r.center, axis, r.inner_radius, -half, half));
+    for (double side : {-1.0, 1.0}) {
+      best = std::min(best, hit_annulus(ray, r.center + side * half * axis, axis, r.inner_radius,
+                                        r.radius));
+    }
+    return best;
+  }
+  const double inner = r.radius - r.wall;
+  double best = std::min(hit_tube(ray, r.center, axis, r.radius, -half, half),
+                         hit_tube(ray, r.center, axis, inner, -half + r.wall, half));
+  best = std::min(best, hit_annulus(ray, r.center - half * axis, axis, 0.0, r.radius));  // base
+  best = std::min(best, hit_annulus(ray, r.center + (r.wall - half) * axis, axis, 0.0, inner));
+  best = std::min(best, hit_annulus(ray, r.center + half * axis, axis, inner, r.radius));  // rim
+  return best;
+}
+
+double hit_bowl(const Ray& ray, const Renderable& r) {
+  const double top = r.height;  // the bowl stands on z = 0, rim at z = height
+  const double inner = r.sphere_radius - r.wall;
+  const double rim_inner = std::sqrt(std::max(0.0, inner * inner - std::pow(r.sphere_center.z() - top, 2)));
+  double best = std::min(hit_sphere_below(ray, r.sphere_center, r.sphere_radius, top),
+                         hit_sphere_below(ray, r.sphere_center, inner, top));
+  const Eigen::Vector3d rim(r.sphere_center.x(), r.sphere_center.y(), top);
+  return std::min(best, hit_annulus(ray, rim, Eigen::Vector3d::UnitZ(), rim_inner, r.radius));
+}
+
+}  // namespace
+
 double Renderable::hit(const Ray& ray) const {
   // Early out: the ray's line misses the bounding sphere.
   const Eigen::Vector3d w = bound_center - ray.o;
@@ -120,8 +191,14 @@ double Renderable::hit(const Ray& ray) const {
   double best = kNoHit;
   switch (kind) {
     case Kind::kSphere: best = hit_sphere(ray, center, radius); break;
-    case Kind::kCylinder: best = hit_cylinder(ray, center, rotation.col(2), radius, height); break;
+    case Kind::kCylinder:
+      best = (open_top || inner_radius > 0.0) ? hit_cylinder_shell(ray, *this)
+                                              : hit_cylinder(ray, center, rotation.col(2), radius, height);
+      break;
     case Kind::kBox: best = hit_box(ray, center, rotation, size); break;
+    case Kind::kEllipsoid: best = hit_ellipsoid(ray, center, rotation, size); break;
+    case Kind::kBowl: best = hit_bowl(ray, *this); break;
+    case Kind::kMesh: best = mesh->hit(ray); break;
   }
   for (const Capsule& c : capsules) best = std::min(best, hit_capsule(ray, c.a, c.b, capsule_radius));
   return best;

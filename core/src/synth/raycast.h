@@ -6,6 +6,7 @@
 #pragma once
 
 #include <limits>
+#include <memory>
 #include <vector>
 
 #include <Eigen/Core>
@@ -30,14 +31,33 @@ double hit_box(const Ray& ray, const Eigen::Vector3d& center, const Eigen::Matri
 // Capsule: all points within `radius` of segment a-b.
 double hit_capsule(const Ray& ray, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                    double radius);
+// Flat ring in the plane through p with unit normal u: inner <= |x - p| <= outer.
+double hit_annulus(const Ray& ray, const Eigen::Vector3d& p, const Eigen::Vector3d& u,
+                   double inner, double outer);
+// The part of a sphere's surface with z (base frame) at most z_max; both sides count.
+double hit_sphere_below(const Ray& ray, const Eigen::Vector3d& center, double radius, double z_max);
+// Ellipsoid: centre, rotation (columns = its axes), semi-axes along them.
+double hit_ellipsoid(const Ray& ray, const Eigen::Vector3d& center, const Eigen::Matrix3d& rotation,
+                     const Eigen::Vector3d& radii);
+
+class MeshTracer;  // synth/mesh.h
 
 // One renderable object: a primitive plus, for a mug, the capsules of its handle.
 struct Renderable {
-  enum class Kind { kSphere, kCylinder, kBox } kind = Kind::kSphere;
+  enum class Kind { kSphere, kCylinder, kBox, kEllipsoid, kBowl, kMesh } kind = Kind::kSphere;
   Eigen::Vector3d center = Eigen::Vector3d::Zero();
   Eigen::Matrix3d rotation = Eigen::Matrix3d::Identity();  // columns: object axes (z = cylinder axis)
   double radius = 0.0, height = 0.0;
-  Eigen::Vector3d size = Eigen::Vector3d::Zero();
+  Eigen::Vector3d size = Eigen::Vector3d::Zero();   // box; ellipsoid: semi-axes
+  // Cylinder: open_top = a cup (no lid, inner wall and inside bottom `wall` thick); inner_radius
+  // > 0 = a tube with a hole along the axis. Bowl: wall thickness.
+  bool open_top = false;
+  double wall = 0.0, inner_radius = 0.0;
+  // Bowl: the spherical cap's sphere, centre `sphere_center`, outer radius `sphere_radius`; the
+  // cap is cut at z = height, rim radius `radius`.
+  Eigen::Vector3d sphere_center = Eigen::Vector3d::Zero();
+  double sphere_radius = 0.0;
+  std::shared_ptr<const MeshTracer> mesh;  // kMesh: the placed mesh's AABB tree
   struct Capsule {
     Eigen::Vector3d a, b;
   };

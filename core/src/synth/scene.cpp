@@ -1,6 +1,7 @@
 #include "synth/scene.h"
 
 #include <cmath>
+#include <filesystem>
 
 #include "config/yaml_schema.h"
 #include "primgrasp/error.h"
@@ -10,9 +11,20 @@ namespace {
 
 Eigen::Vector2d vec2(const nlohmann::json& j) { return {j.at(0).get<double>(), j.at(1).get<double>()}; }
 
+// A check the schema cannot express failed for `objects[k].key`.
+[[noreturn]] void fail(const YAML::Node& root, std::size_t k, const std::string& key,
+                       const std::string& expected, double got, const std::string& source) {
+  const YAML::Node item = root["objects"][k];
+  const YAML::Node node = item[key];
+  throw ConfigError("`objects[" + std::to_string(k) + "]." + key + "`: expected " + expected +
+                    ", got " + nlohmann::json(got).dump() + ", at " +
+                    config::location(node ? node : item, source));
+}
+
 }  // namespace
 
-Scene scene_from_json(const nlohmann::json& doc, const YAML::Node& root, const std::string& source) {
+Scene scene_from_json(const nlohmann::json& doc, const YAML::Node& root, const std::string& source,
+                      const std::string& base_dir) {
   Scene scene;
   scene.source = source;
   scene.seed = doc.value("seed", std::uint64_t{1});
@@ -65,6 +77,49 @@ Scene scene_from_json(const nlohmann::json& doc, const YAML::Node& root, const s
                             ", at " + config::location(node ? node : root["objects"][k], source));
         }
       }
+      spec.open_top = o.value("open_top", false);
+      spec.wall = o.value("wall", 0.003);
+      spec.inner_radius = o.value("inner_radius", 0.0);
+      if (spec.open_top && spec.inner_radius > 0.0) {
+        fail(root, k, "inner_radius", "no inner_radius on an open_top cylinder", spec.inner_radius, source);
+      }
+      if (spec.inner_radius >= spec.radius) {
+        fail(root, k, "inner_radius", "less than radius = " + nlohmann::json(spec.radius).dump(),
+             spec.inner_radius, source);
+      }
+      if (spec.open_top && (spec.wall >= spec.radius || spec.wall >= spec.height)) {
+        fail(root, k, "wall", "less than radius and height", spec.wall, source);
+      }
+    } else if (type == "bowl") {
+      spec.cls = ObjectClass::kBowl;
+      spec.radius = o.at("radius").get<double>();
+      spec.height = o.at("height").get<double>();
+      spec.wall = o.value("wall", 0.004);
+      // A spherical cap no deeper than a hemisphere (docs/synth.md).
+      if (spec.height > spec.radius) {
+        fail(root, k, "height", "at most radius = " + nlohmann::json(spec.radius).dump(),
+             spec.height, source);
+      }
+      if (spec.wall >= spec.height) {
+        fail(root, k, "wall", "less than height = " + nlohmann::json(spec.height).dump(), spec.wall,
+             source);
+      }
+    } else if (type == "ellipsoid") {
+      spec.cls = ObjectClass::kEllipsoid;
+      const nlohmann::json& r = o.at("radii");
+      spec.radii = {r.at(0).get<double>(), r.at(1).get<double>(), r.at(2).get<double>()};
+    } else if (type == "mesh") {
+      spec.cls = ObjectClass::kMesh;
+      spec.file = o.at("file").get<std::string>();
+      spec.scale = o.value("scale", 1.0);
+      spec.lateral = o.value("rest", std::string("upright")) == "lateral";
+      spec.mesh_class = o.value("class", std::string("other"));
+      const std::filesystem::path file(spec.file);
+      spec.file_path = (file.is_absolute() || base_dir.empty())
+                           ? file.string()
+                           : (std::filesystem::path(base_dir) / file).string();
+      const YAML::Node node = root["objects"][k]["file"];
+      spec.file_location = config::location(node ? node : root["objects"][k], source);
     } else {
       spec.cls = ObjectClass::kBox;
       const nlohmann::json& sz = o.at("size");

@@ -26,7 +26,7 @@ struct TableSpec {
   Eigen::Vector2d center = Eigen::Vector2d::Zero();
 };
 
-enum class ObjectClass { kSphere, kCylinder, kBox };
+enum class ObjectClass { kSphere, kCylinder, kBox, kBowl, kEllipsoid, kMesh };
 
 struct HandleSpec {
   bool enabled = false;
@@ -42,8 +42,17 @@ struct ObjectSpec {
   Eigen::Vector3d size = Eigen::Vector3d::Zero();   // box
   Eigen::Vector2d position = Eigen::Vector2d::Zero();
   bool lateral = false;                             // cylinder
-  double yaw_deg = 0.0;                             // cylinder, box
+  double yaw_deg = 0.0;                             // cylinder, box, ellipsoid, mesh
   HandleSpec handle;                                // cylinder
+  bool open_top = false;                            // cylinder: a cup
+  double wall = 0.0;                                // cylinder (open_top), bowl
+  double inner_radius = 0.0;                        // cylinder: > 0 = a tube
+  Eigen::Vector3d radii = Eigen::Vector3d::Zero();  // ellipsoid
+  // mesh: `file` as written and resolved against the scene's directory, its scale, the
+  // expected primitive (sphere | cylinder | box | other), and where `file` is written
+  // ("scene.yaml:7") for error messages. `lateral` is the `rest` key.
+  std::string file, file_path, mesh_class = "other", file_location;
+  double scale = 1.0;
 };
 
 struct Scene {
@@ -55,7 +64,9 @@ struct Scene {
 };
 
 // Builds the scene from the schema-validated JSON (defaults filled); `root` gives the lines of
-// checks the schema cannot express. Throws ConfigError.
-Scene scene_from_json(const nlohmann::json& doc, const YAML::Node& root, const std::string& source);
+// checks the schema cannot express. A relative mesh `file` is resolved against `base_dir`
+// (empty: the working directory). Throws ConfigError.
+Scene scene_from_json(const nlohmann::json& doc, const YAML::Node& root, const std::string& source,
+                      const std::string& base_dir = "");
 
 }  // namespace primgrasp::synth

@@ -4,13 +4,17 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <filesystem>
 #include <limits>
+#include <map>
+#include <memory>
 #include <random>
 
 #include <Eigen/Geometry>
 
 #include "config/yaml_schema.h"
 #include "primgrasp/error.h"
+#include "synth/mesh.h"
 #include "synth/raycast.h"
 #include "synth/scene.h"
 
@@ -22,6 +26,7 @@ using synth::Renderable;
 using synth::Scene;
 
 constexpr int kHandleCapsules = 16;
+constexpr double kNoHitD = std::numeric_limits<double>::infinity();
 constexpr std::uint32_t kTableLabel = 1;
 constexpr std::uint32_t kTableColor = 0x8c7a64;
 constexpr std::array<std::uint32_t, 6> kPalette{0xd62728, 0x1f77b4, 0x2ca02c, 0xff7f0e, 0x9467bd, 0x17becf};
@@ -51,8 +56,113 @@ Eigen::Isometry3d camera_to_base(const synth::SensorSpec& s) {
   return T;
 }
 
+nlohmann::json to_json(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
+
+// Meshes read in one render, by resolved path (a scene may place one file several times).
+using MeshCache = std::map<std::string, std::shared_ptr<const synth::TriangleMesh>>;
+
+// The ideal primitive of a placed mesh from its oriented bounding box (docs/synth.md, "Ground
+// truth of a mesh"): the paper's class decides which fields.
+nlohmann::json mesh_primitive(const std::string& cls, const synth::OrientedBox& box,
+                              const synth::MeshPose& pose, bool lateral) {
+  const Eigen::Matrix3d& A = box.axes;
+  if (cls == "sphere") {
+    return {{"center", to_json(box.center)}, {"radius", box.extents.mean() / 2}};
+  }
+  if (cls == "cylinder") {
+    // Axis: the box axis nearest base +Z (upright) or nearest the longest principal axis
+    // (lateral); radius: half the mean of the two other extents; height: the extent along it.
+    const Eigen::Vector3d ref = lateral ? pose.longest_axis : Eigen::Vector3d::UnitZ();
+    Eigen::Index i;
+    (A.transpose() * ref).cwiseAbs().maxCoeff(&i);
+    Eigen::Vector3d axis = A.col(i);
+    if (axis.dot(ref) < 0) axis = -axis;
+    const double radius = (box.extents.sum() - box.extents[i]) / 4;
+    return {{"center", to_json(box.center)}, {"axis", to_json(axis)}, {"radius", radius},
+            {"height", box.extents[i]}};
+  }
+  if (cls == "box") {
+    // Columns as an analytic box: the most vertical box axis last (pointing up).
+    Eigen::Index up;
+    A.row(2).cwiseAbs().maxCoeff(&up);
+    const int first = up == 0 ? 1 : 0;
+    Eigen::Matrix3d R;
+    R.col(2) = A(2, up) < 0 ? Eigen::Vector3d(-A.col(up)) : Eigen::Vector3d(A.col(up));
+    R.col(0) = A.col(first);
+    R.col(1) = R.col(2).cross(R.col(0));
+    const int second = 3 - static_cast<int>(up) - first;
+    const Eigen::Vector3d size(box.extents[first], box.extents[second], box.extents[up]);
+    return {{"center", to_json(box.center)}, {"size", to_json(size)}, {"rotation", to_json(R)}};
+  }
+  return nullptr;
+}
+
+// A mesh object: read (once per file and render), scaled, put in its resting pose, its AABB
+// tree built; the truth gets the pose, the oriented box and the ideal primitive.
+Renderable build_mesh(const synth::ObjectSpec& o, std::size_t k, MeshCache& cache,
+                      nlohmann::json& truth) {
+  std::shared_ptr<const synth::TriangleMesh>& file_mesh = cache[o.file_path];
+  const std::string what = "`objects[" + std::to_string(k) + "].file`: mesh '" + o.file_path +
+                           "' (at " + o.file_location + "): ";
+  try {
+    if (!file_mesh) file_mesh = std::make_shared<synth::TriangleMesh>(synth::read_obj(o.file_path));
+  } catch (const InputError& e) {
+    throw InputError(what + e.what());
+  }
+  synth::TriangleMesh mesh = *file_mesh;
+  for (Eigen::Vector3d& v : mesh.vertices) v *= o.scale;
+  synth::MeshPose pose;
+  try {
+    pose = synth::rest_pose(mesh, o.lateral, o.yaw_deg, o.position);
+  } catch (const InputError& e) {
+    throw InputError(what + e.what());
+  }
+  std::vector<Eigen::Vector3d> placed;
+  placed.reserve(mesh.vertices.size());
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(kNoHitD), hi = -lo;
+  for (const Eigen::Vector3d& v : mesh.vertices) {
+    placed.push_back(pose.rotation * v + pose.translation);
+    lo = lo.cwiseMin(placed.back());
+    hi = hi.cwiseMax(placed.back());
+  }
+  const synth::OrientedBox box = synth::oriented_bounding_box(placed);
+
+  Renderable r;
+  r.kind = Renderable::Kind::kMesh;
+  r.mesh = std::make_shared<const synth::MeshTracer>(placed, mesh.faces);
+  r.center = pose.center_of_mass;
+  r.rotation = pose.rotation;
+  r.bound_center = (lo + hi) / 2;
+  r.bound_radius = (hi - lo).norm() / 2 * (1.0 + 1e-9);
+  nlohmann::json polygon = nlohmann::json::array();
+  for (const Eigen::Vector2d& p : pose.support_polygon) polygon.push_back(to_json(p));
+  truth = {{"id", k},
+           {"label", (k + 1) * 10},
+           {"type", "mesh"},
+           {"class", o.mesh_class},
+           {"file", o.file},
+           {"file_path", o.file_path},
+           {"scale", o.scale},
+           {"rest", o.lateral ? "lateral" : "upright"},
+           {"yaw_deg", o.yaw_deg},
+           {"rotation", to_json(pose.rotation)},
+           {"translation", to_json(pose.translation)},
+           {"center", to_json(pose.center_of_mass)},
+           {"longest_axis", to_json(pose.longest_axis)},
+           {"tilt_deg", pose.tilt_deg},
+           {"support_polygon", polygon},
+           {"obb", {{"center", to_json(box.center)}, {"axes", to_json(box.axes)},
+                    {"extents", to_json(box.extents)}}},
+           {"vertices", mesh.vertices.size()},
+           {"triangles", mesh.faces.size()}};
+  truth["primitive"] = mesh_primitive(o.mesh_class, box, pose, o.lateral);
+  return r;
+}
+
 // The renderable shape and the ground-truth record of object k.
-Renderable build_object(const synth::ObjectSpec& o, std::size_t k, nlohmann::json& truth) {
+Renderable build_object(const synth::ObjectSpec& o, std::size_t k, MeshCache& cache,
+                        nlohmann::json& truth) {
+  if (o.cls == ObjectClass::kMesh) return build_mesh(o, k, cache, truth);
   Renderable r;
   const Eigen::Matrix3d yaw =
       Eigen::AngleAxisd(deg2rad(o.yaw_deg), Eigen::Vector3d::UnitZ()).toRotationMatrix();
@@ -63,8 +173,10 @@ Renderable build_object(const synth::ObjectSpec& o, std::size_t k, nlohmann::jso
       r.radius = o.radius;
       r.center = {o.position.x(), o.position.y(), o.radius};
       r.bound_radius = o.radius;
+      truth["type"] = "sphere";
       truth["class"] = "sphere";
       truth["radius"] = o.radius;
+      truth["primitive"] = {{"center", to_json(r.center)}, {"radius", o.radius}};
       break;
     case ObjectClass::kCylinder: {
       r.kind = Renderable::Kind::kCylinder;
@@ -80,10 +192,19 @@ Renderable build_object(const synth::ObjectSpec& o, std::size_t k, nlohmann::jso
         r.center = {o.position.x(), o.position.y(), o.height / 2};
       }
       r.bound_radius = std::hypot(o.radius, o.height / 2);
+      r.open_top = o.open_top;
+      r.wall = o.open_top ? o.wall : 0.0;
+      r.inner_radius = o.inner_radius;
+      truth["type"] = "cylinder";
       truth["class"] = "cylinder";
       truth["radius"] = o.radius;
       truth["height"] = o.height;
       truth["axis"] = to_json(Eigen::Vector3d(r.rotation.col(2)));
+      truth["open_top"] = o.open_top;
+      if (o.open_top) truth["wall"] = o.wall;
+      truth["inner_radius"] = o.inner_radius;
+      truth["primitive"] = {{"center", to_json(r.center)}, {"axis", truth["axis"]},
+                            {"radius", o.radius}, {"height", o.height}};
       truth["pose"] = o.lateral ? "lateral" : "upright";
       truth["yaw_deg"] = o.yaw_deg;
       if (o.handle.enabled) {
@@ -129,10 +250,49 @@ Renderable build_object(const synth::ObjectSpec& o, std::size_t k, nlohmann::jso
       r.rotation = yaw;
       r.center = {o.position.x(), o.position.y(), o.size.z() / 2};
       r.bound_radius = o.size.norm() / 2;
+      truth["type"] = "box";
       truth["class"] = "box";
       truth["size"] = to_json(o.size);
       truth["yaw_deg"] = o.yaw_deg;
+      truth["primitive"] = {{"center", to_json(r.center)}, {"size", to_json(o.size)},
+                            {"rotation", to_json(r.rotation)}};
       break;
+    case ObjectClass::kBowl: {
+      // A spherical-cap shell resting on its pole: sphere radius R with R - sqrt(R^2 - r^2) = h.
+      r.kind = Renderable::Kind::kBowl;
+      r.radius = o.radius;
+      r.height = o.height;
+      r.wall = o.wall;
+      r.sphere_radius = (o.radius * o.radius + o.height * o.height) / (2 * o.height);
+      r.sphere_center = {o.position.x(), o.position.y(), r.sphere_radius};
+      r.center = {o.position.x(), o.position.y(), o.height / 2};
+      r.bound_radius = std::hypot(o.radius, o.height / 2);
+      truth["type"] = "bowl";
+      truth["class"] = "cylinder";
+      truth["radius"] = o.radius;
+      truth["height"] = o.height;
+      truth["wall"] = o.wall;
+      truth["axis"] = to_json(Eigen::Vector3d(Eigen::Vector3d::UnitZ()));
+      truth["sphere_center"] = to_json(r.sphere_center);
+      truth["sphere_radius"] = r.sphere_radius;
+      truth["primitive"] = {{"center", to_json(r.center)}, {"axis", truth["axis"]},
+                            {"radius", o.radius}, {"height", o.height}};
+      break;
+    }
+    case ObjectClass::kEllipsoid:
+      r.kind = Renderable::Kind::kEllipsoid;
+      r.size = o.radii;
+      r.rotation = yaw;
+      r.center = {o.position.x(), o.position.y(), o.radii.z()};
+      r.bound_radius = o.radii.maxCoeff();
+      truth["type"] = "ellipsoid";
+      truth["class"] = "sphere";
+      truth["radii"] = to_json(o.radii);
+      truth["yaw_deg"] = o.yaw_deg;
+      truth["primitive"] = {{"center", to_json(r.center)}, {"radius", o.radii.mean()}};
+      break;
+    case ObjectClass::kMesh:
+      break;  // build_mesh
   }
   r.bound_center = r.center;
   r.bound_radius *= 1.0 + 1e-9;  // round-off must not cull a grazing hit
@@ -142,6 +302,7 @@ Renderable build_object(const synth::ObjectSpec& o, std::size_t k, nlohmann::jso
 }
 
 SynthResult render(const Scene& scene) {
+  MeshCache meshes;
   const synth::SensorSpec& s = scene.sensor;
   const Eigen::Isometry3d T = camera_to_base(s);
   const Eigen::Matrix3d R = T.linear();
@@ -152,7 +313,7 @@ SynthResult render(const Scene& scene) {
   std::vector<Renderable> shapes;
   for (std::size_t k = 0; k < scene.objects.size(); ++k) {
     nlohmann::json truth;
-    shapes.push_back(build_object(scene.objects[k], k, truth));
+    shapes.push_back(build_object(scene.objects[k], k, meshes, truth));
     objects.push_back(truth);
   }
 
@@ -233,8 +394,12 @@ void check_object_keys(const YAML::Node& root, const std::string& source) {
   };
   static const std::vector<TypeKeys> kTypes{
       {"sphere", {"type", "radius", "position"}, {}},
-      {"cylinder", {"type", "radius", "height", "position"}, {"pose", "yaw_deg", "handle"}},
-      {"box", {"type", "size", "position"}, {"yaw_deg"}}};
+      {"cylinder", {"type", "radius", "height", "position"},
+       {"pose", "yaw_deg", "handle", "open_top", "wall", "inner_radius"}},
+      {"box", {"type", "size", "position"}, {"yaw_deg"}},
+      {"bowl", {"type", "radius", "height", "position"}, {"wall"}},
+      {"ellipsoid", {"type", "radii", "position"}, {"yaw_deg"}},
+      {"mesh", {"type", "file", "position"}, {"scale", "rest", "yaw_deg", "class"}}};
   if (!root.IsMap() || !root["objects"] || !root["objects"].IsSequence()) return;
   const YAML::Node objects = root["objects"];
   for (std::size_t k = 0; k < objects.size(); ++k) {
@@ -265,20 +430,23 @@ void check_object_keys(const YAML::Node& root, const std::string& source) {
   }
 }
 
-SynthResult render_node(const YAML::Node& root, const std::string& source) {
+SynthResult render_node(const YAML::Node& root, const std::string& source,
+                        const std::string& base_dir) {
   check_object_keys(root, source);
   const nlohmann::json doc = config::validate_yaml(root, scene_schema(), source);
-  return render(synth::scene_from_json(doc, root, source));
+  return render(synth::scene_from_json(doc, root, source, base_dir));
 }
 
 }  // namespace
 
 SynthResult render_scene_file(const std::string& scene_yaml_path) {
-  return render_node(config::parse_yaml_file(scene_yaml_path), scene_yaml_path);
+  return render_node(config::parse_yaml_file(scene_yaml_path), scene_yaml_path,
+                     std::filesystem::path(scene_yaml_path).parent_path().string());
 }
 
-SynthResult render_scene_string(const std::string& scene_yaml, const std::string& source_name) {
-  return render_node(config::parse_yaml_string(scene_yaml, source_name), source_name);
+SynthResult render_scene_string(const std::string& scene_yaml, const std::string& source_name,
+                                const std::string& base_dir) {
+  return render_node(config::parse_yaml_string(scene_yaml, source_name), source_name, base_dir);
 }
 
 }  // namespace primgrasp

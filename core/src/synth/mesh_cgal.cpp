@@ -1,0 +1,279 @@
+// The CGAL part of the mesh objects (the only CGAL unit of the virtual sensor): the convex hull
+// behind the resting pose, the optimal oriented bounding box, and the AABB tree of the ray cast.
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include <Eigen/Dense>
+
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/convex_hull_3.h>
+#include <CGAL/optimal_bounding_box.h>
+
+#include "primgrasp/error.h"
+#include "synth/mesh.h"
+
+namespace primgrasp::synth {
+namespace {
+
+using Robust = CGAL::Exact_predicates_inexact_constructions_kernel;  // hull, box: robust predicates
+using Fast = CGAL::Simple_cartesian<double>;                           // the AABB tree
+
+// A hull vertex within this distance of a support plane is part of the contact polygon: a
+// scan's flat base is flat to a fraction of a millimetre, not exactly.
+constexpr double kContactTolerance = 0.5e-3;
+// Faces whose normal is this close (sine) to the most horizontal-axis stable face still count
+// as `lateral` candidates; among them the lowest centre of mass wins.
+const double kLateralSlack = std::sin(2.0 * M_PI / 180.0);
+
+double deg2rad(double deg) { return deg * M_PI / 180.0; }
+
+// Distance from p to the left of the directed edge a->b (positive inside a ccw polygon).
+double left_of(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
+  const Eigen::Vector2d e = b - a;
+  const double len = e.norm();
+  if (len == 0.0) return std::numeric_limits<double>::infinity();
+  return (e.x() * (p.y() - a.y()) - e.y() * (p.x() - a.x())) / len;
+}
+
+// Longest principal axis: the eigenvector of the largest eigenvalue of the area-weighted
+// covariance of the triangle centroids; sign chosen so its largest component is positive.
+Eigen::Vector3d longest_principal_axis(const TriangleMesh& mesh) {
+  double area = 0.0;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d second = Eigen::Matrix3d::Zero();
+  for (const Eigen::Vector3i& f : mesh.faces) {
+    const Eigen::Vector3d a = mesh.vertices[f[0]], b = mesh.vertices[f[1]], c = mesh.vertices[f[2]];
+    const double s = 0.5 * (b - a).cross(c - a).norm();
+    const Eigen::Vector3d m = (a + b + c) / 3.0;
+    area += s;
+    mean += s * m;
+    second += s * m * m.transpose();
+  }
+  mean /= area;
+  const Eigen::Matrix3d cov = second / area - mean * mean.transpose();
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  Eigen::Vector3d axis = eig.eigenvectors().col(2);  // ascending eigenvalues
+  Eigen::Index big;
+  axis.cwiseAbs().maxCoeff(&big);
+  return axis[big] < 0 ? Eigen::Vector3d(-axis) : axis;
+}
+
+struct SupportFace {
+  Eigen::Vector3d normal;  // outward unit normal, file frame
+  double offset;           // plane: normal . p = offset
+  double com_height;       // centre of mass above the plane
+  std::vector<Eigen::Vector3d> contact;  // hull vertices on the plane (within tolerance)
+};
+
+}  // namespace
+
+MeshPose rest_pose(const TriangleMesh& mesh, bool lateral, double yaw_deg,
+                   const Eigen::Vector2d& position) {
+  const Eigen::Vector3d com = mesh_center_of_mass(mesh);
+  std::vector<Robust::Point_3> points;
+  points.reserve(mesh.vertices.size());
+  for (const Eigen::Vector3d& v : mesh.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  CGAL::Surface_mesh<Robust::Point_3> hull;
+  CGAL::convex_hull_3(points.begin(), points.end(), hull);
+  if (hull.number_of_faces() == 0) throw InputError("mesh is flat: it has no convex hull with volume");
+  std::vector<Eigen::Vector3d> hull_vertices;
+  for (auto v : hull.vertices()) {
+    const auto& p = hull.point(v);
+    hull_vertices.emplace_back(p.x(), p.y(), p.z());
+  }
+
+  // Every hull face is a candidate support plane; it is stable when the centre of mass projects
+  // (along the normal) inside the convex polygon of the hull vertices on that plane.
+  std::vector<SupportFace> stable;
+  for (auto f : hull.faces()) {
+    std::vector<Eigen::Vector3d> corner;
+    for (auto v : CGAL::vertices_around_face(hull.halfedge(f), hull)) {
+      const auto& p = hull.point(v);
+      corner.emplace_back(p.x(), p.y(), p.z());
+    }
+    // The hull's face order and each face's first corner depend on CGAL's memory layout;
+    // sorted corners give the same rounding, and so the same pose, on every run.
+    std::sort(corner.begin(), corner.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+    });
+    Eigen::Vector3d cross = (corner[1] - corner[0]).cross(corner[2] - corner[0]);
+    if (cross.norm() < 1e-15) continue;  // a sliver
+    if (cross.dot(corner[0] - com) < 0.0) cross = -cross;  // outward: the centre is inside
+    SupportFace face;
+    face.normal = cross.normalized();
+    face.offset = face.normal.dot(corner[0]);
+    face.com_height = face.offset - face.normal.dot(com);
+    for (const Eigen::Vector3d& h : hull_vertices) {
+      if (face.normal.dot(h) >= face.offset - kContactTolerance) face.contact.push_back(h);
+    }
+    // In-plane basis (e1, e2, normal) and the contact polygon's 2-D hull.
+    const Eigen::Vector3d e1 = face.normal.unitOrthogonal(), e2 = face.normal.cross(e1);
+    std::vector<Robust::Point_2> flat, polygon;
+    for (const Eigen::Vector3d& h : face.contact) flat.emplace_back(e1.dot(h), e2.dot(h));
+    CGAL::convex_hull_2(flat.begin(), flat.end(), std::back_inserter(polygon));  // ccw
+    if (polygon.size() < 3) continue;
+    const Eigen::Vector2d c(e1.dot(com), e2.dot(com));
+    bool inside = true;
+    for (std::size_t i = 0; i < polygon.size() && inside; ++i) {
+      const auto& a = polygon[i];
+      const auto& b = polygon[(i + 1) % polygon.size()];
+      inside = left_of({a.x(), a.y()}, {b.x(), b.y()}, c) > 0.0;
+    }
+    if (inside) stable.push_back(std::move(face));
+  }
+  // A convex body always has a stable face (the one nearest its centre of mass); only
+  // round-off on a degenerate hull could leave none.
+  if (stable.empty()) throw InputError("mesh has no stable face on its convex hull");
+
+  MeshPose pose;
+  const Eigen::Vector3d axis = longest_principal_axis(mesh);
+  const SupportFace* chosen = &stable.front();
+  // Ties (equal keys) go to the lexicographically smaller normal, independent of face order.
+  const auto before = [](const SupportFace& a, const SupportFace& b) {
+    return std::lexicographical_compare(a.normal.data(), a.normal.data() + 3, b.normal.data(),
+                                        b.normal.data() + 3);
+  };
+  if (!lateral) {
+    for (const SupportFace& f : stable) {  // nearest the file's -Z
+      if (f.normal.z() < chosen->normal.z() ||
+          (f.normal.z() == chosen->normal.z() && before(f, *chosen))) {
+        chosen = &f;
+      }
+    }
+  } else {
+    double best_dot = 2.0;
+    for (const SupportFace& f : stable) best_dot = std::min(best_dot, std::abs(f.normal.dot(axis)));
+    double best_height = std::numeric_limits<double>::infinity();
+    for (const SupportFace& f : stable) {
+      if (std::abs(f.normal.dot(axis)) > best_dot + kLateralSlack) continue;
+      if (f.com_height < best_height || (f.com_height == best_height && before(f, *chosen))) {
+        best_height = f.com_height;
+        chosen = &f;
+      }
+    }
+  }
+  // The shortest rotation taking the support normal to -Z, then (lateral) the longest axis to
+  // +X, then the yaw about +Z.
+  Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(chosen->normal, -Eigen::Vector3d::UnitZ())
+                          .toRotationMatrix();
+  if (lateral) {
+    const Eigen::Vector3d a = R * axis;
+    if (std::hypot(a.x(), a.y()) > 1e-9) {
+      R = Eigen::AngleAxisd(-std::atan2(a.y(), a.x()), Eigen::Vector3d::UnitZ()) * R;
+    }
+  }
+  R = Eigen::AngleAxisd(deg2rad(yaw_deg), Eigen::Vector3d::UnitZ()) * R;
+  // The support plane normal . p = offset maps to z = -offset; lift it to z = 0 and put the
+  // centre of mass over `position`.
+  const Eigen::Vector3d placed_com = R * com;
+  pose.rotation = R;
+  pose.translation = Eigen::Vector3d(position.x() - placed_com.x(), position.y() - placed_com.y(),
+                                     chosen->offset);
+  pose.support_normal = chosen->normal;
+  pose.center_of_mass = R * com + pose.translation;
+  pose.longest_axis = R * axis;
+  pose.tilt_deg = lateral ? std::asin(std::min(1.0, std::abs(pose.longest_axis.z()))) * 180.0 / M_PI
+                          : std::acos(std::clamp(-chosen->normal.z(), -1.0, 1.0)) * 180.0 / M_PI;
+  std::vector<Robust::Point_2> flat, polygon;
+  for (const Eigen::Vector3d& h : chosen->contact) {
+    const Eigen::Vector3d p = R * h + pose.translation;
+    flat.emplace_back(p.x(), p.y());
+  }
+  CGAL::convex_hull_2(flat.begin(), flat.end(), std::back_inserter(polygon));
+  for (const auto& p : polygon) pose.support_polygon.emplace_back(p.x(), p.y());
+  return pose;
+}
+
+OrientedBox oriented_bounding_box(const std::vector<Eigen::Vector3d>& points) {
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& p : points) origin += p;
+  origin /= static_cast<double>(points.size());
+  std::vector<Robust::Point_3> centred;
+  centred.reserve(points.size());
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d q = p - origin;
+    centred.emplace_back(q.x(), q.y(), q.z());
+  }
+  Robust::Aff_transformation_3 transform;
+  CGAL::oriented_bounding_box(centred, transform,
+                              CGAL::parameters::use_convex_hull(true).random_seed(1));
+  Eigen::Matrix3d rows;  // rows: the box axes (the transform maps the box to axis-aligned)
+  for (int i = 0; i < 3; ++i)
+    for (int j = 0; j < 3; ++j) rows(i, j) = transform.m(i, j);
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(rows, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  rows = svd.matrixU() * svd.matrixV().transpose();
+  if (rows.determinant() < 0.0) rows.row(2) = -rows.row(2);
+  Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::Vector3d hi = -lo;
+  for (const Eigen::Vector3d& p : points) {
+    const Eigen::Vector3d local = rows * (p - origin);
+    lo = lo.cwiseMin(local);
+    hi = hi.cwiseMax(local);
+  }
+  OrientedBox box;
+  box.axes = rows.transpose();
+  box.extents = hi - lo;
+  box.center = origin + box.axes * (0.5 * (lo + hi));
+  return box;
+}
+
+struct MeshTracer::Impl {
+  using Triangles = std::vector<Fast::Triangle_3>;
+  using Primitive = CGAL::AABB_triangle_primitive<Fast, Triangles::const_iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Fast, Primitive>>;
+  Triangles triangles;
+  Tree tree;
+};
+
+MeshTracer::MeshTracer(const std::vector<Eigen::Vector3d>& vertices,
+                       const std::vector<Eigen::Vector3i>& faces)
+    : impl_(std::make_unique<Impl>()) {
+  impl_->triangles.reserve(faces.size());
+  const auto point = [&](int i) {
+    const Eigen::Vector3d& v = vertices[i];
+    return Fast::Point_3(v.x(), v.y(), v.z());
+  };
+  for (const Eigen::Vector3i& f : faces) {
+    Fast::Triangle_3 t(point(f[0]), point(f[1]), point(f[2]));
+    if (!t.is_degenerate()) impl_->triangles.push_back(t);
+  }
+  impl_->tree.insert(impl_->triangles.cbegin(), impl_->triangles.cend());
+  impl_->tree.build();
+}
+
+MeshTracer::~MeshTracer() = default;
+
+double MeshTracer::hit(const Ray& ray) const {
+  const Fast::Ray_3 query(Fast::Point_3(ray.o.x(), ray.o.y(), ray.o.z()),
+                          Fast::Vector_3(ray.d.x(), ray.d.y(), ray.d.z()));
+  const auto first = impl_->tree.first_intersected_primitive(query);
+  if (!first) return kNoHit;
+  // The ray parameter from the triangle's plane, in double: n . (o + t d - a) = 0.
+  const Fast::Triangle_3& tri = **first;
+  const Eigen::Vector3d a(tri[0].x(), tri[0].y(), tri[0].z());
+  const Eigen::Vector3d b(tri[1].x(), tri[1].y(), tri[1].z());
+  const Eigen::Vector3d c(tri[2].x(), tri[2].y(), tri[2].z());
+  const Eigen::Vector3d n = (b - a).cross(c - a);
+  const double nd = n.dot(ray.d);
+  if (nd == 0.0) {  // the ray runs in the triangle's plane: the nearest corner is good enough
+    double t = kNoHit;
+    for (const Eigen::Vector3d& p : {a, b, c}) t = std::min(t, (p - ray.o).dot(ray.d) / ray.d.squaredNorm());
+    return t > 0.0 ? t : kNoHit;
+  }
+  const double t = n.dot(a - ray.o) / nd;
+  return t > 0.0 ? t : kNoHit;
+}
+
+double MeshTracer::distance(const Eigen::Vector3d& p) const {
+  return std::sqrt(impl_->tree.squared_distance(Fast::Point_3(p.x(), p.y(), p.z())));
+}
+
+}  // namespace primgrasp::synth
