@@ -9,6 +9,7 @@
 
 #include "commands.h"
 #include "intent/intent_command.h"
+#include "eval/eval_command.h"
 #include "primgrasp/error.h"
 
 int main(int argc, char** argv) {
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
   simulate_cmd->add_option("--output", simulate.output_dir, "directory for the CSV, JSON and SVG");
   simulate_cmd->add_option("--markdown", simulate.markdown, "results page to write (with an SVG beside it)");
   simulate_cmd->add_option("--config", simulate.config, "intent config YAML");
+  primgrasp::eval::EvalCommand eval(app);
 
   try {
     app.parse(argc, argv);
@@ -92,6 +94,7 @@ int main(int argc, char** argv) {
       }
       return run_intent(intent);
     }
+    if (eval.selected()) return eval.run();
   } catch (const primgrasp::ConfigError& e) {
     std::cerr << "primgrasp: config error: " << e.what() << "\n";
     return kExitUsage;
