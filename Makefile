@@ -5,7 +5,7 @@ CMAKE_FLAGS ?=
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PACKAGES := $(shell grep -v '^\s*\#' cmake/debian-packages.txt)
 
-.PHONY: all build configure deps demo test install clean
+.PHONY: all build configure deps demo test install clean bench
 
 all: build
 
@@ -37,6 +37,26 @@ demo: deps build
 
 test: deps build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
+
+# Issue 7's benchmarks (tests/bench, docs/performance.md): the callgrind profile of one detection
+# on the mug scene (redone when the binary changes), then every benchmark, single thread, and
+# the report. Takes tens of minutes on 2 cores; not part of `make test`.
+BENCH_DIR := $(BUILD_DIR)/bench
+BENCH_FLAGS ?= --benchmark_repetitions=3
+
+$(BENCH_DIR)/profile.txt: $(BUILD_DIR)/bin/primgrasp_bench
+	@mkdir -p $(BENCH_DIR)
+	OMP_NUM_THREADS=1 valgrind --tool=callgrind --instr-atstart=no \
+	  --callgrind-out-file=$(BENCH_DIR)/callgrind.out $(BUILD_DIR)/bin/primgrasp_bench --bench-detect-once=mug
+	callgrind_annotate $(BENCH_DIR)/callgrind.out > $@
+
+bench: build
+	cmake --build $(BUILD_DIR) -j$(JOBS) --target primgrasp_bench
+	$(MAKE) $(BENCH_DIR)/profile.txt
+	OMP_NUM_THREADS=1 $(BUILD_DIR)/bin/primgrasp_bench $(BENCH_FLAGS) \
+	  --benchmark_out=$(BENCH_DIR)/results.json --benchmark_out_format=json \
+	  --bench-report=docs/performance.md --bench-profile=$(BENCH_DIR)/profile.txt \
+	  --bench-commit=$$(git rev-parse --short HEAD)$$(git diff --quiet HEAD || echo -dirty)
 
 install: build
 	cmake --install $(BUILD_DIR) --prefix $(or $(PREFIX),/usr/local)
