@@ -87,7 +87,38 @@ void bm_allocations(benchmark::State& state, const SceneSpec* spec) {
   state.counters["output_allocs"] = static_cast<double>(c1.heap - c0.heap);
 }
 
+// The 1 vs 2 thread case needs a threads option. None exists on this commit; when a member
+// `int threads` appears in DeploymentConfig (e.g. from the `speed` work) these overloads pick it
+// up without an edit here. Another name needs one line in set_threads.
+template <class Config>
+auto set_threads(Config& c, int n, int) -> decltype(c.threads = n, bool()) {
+  c.threads = n;
+  return true;
+}
+template <class Config>
+bool set_threads(Config&, int, long) {
+  return false;
+}
+
+// Wall time (CPU time adds the threads up), a detector of its own with `threads` set.
+void bm_threads(benchmark::State& state, const SceneSpec* spec, int threads) {
+  const auto cloud = load_scene(*spec);
+  primgrasp::DeploymentConfig config = env().config;
+  set_threads(config, threads, 0);
+  const primgrasp::Detector detector(config, env().registry);
+  for (auto _ : state) {
+    primgrasp::Detection d = detector.detect(*cloud);
+    benchmark::DoNotOptimize(d);
+  }
+  state.counters["threads"] = threads;
+}
+
 }  // namespace
+
+bool has_threads_option() {
+  primgrasp::DeploymentConfig c;
+  return set_threads(c, 1, 0);
+}
 
 void register_pipeline_benchmarks() {
   for (const SceneSpec& spec : all_scenes()) {
@@ -110,6 +141,15 @@ void register_pipeline_benchmarks() {
     if (!spec || !scene_available(*spec)) continue;
     configure(benchmark::RegisterBenchmark((std::string("steady/allocations/") + name).c_str(),
                                            bm_allocations, spec), false);
+  }
+  const SceneSpec* five = find_scene("synth_5obj");
+  if (has_threads_option()) {
+    for (int t : {1, 2}) {
+      configure(benchmark::RegisterBenchmark(("threads/" + std::to_string(t) + "/synth_5obj").c_str(),
+                                             bm_threads, five, t), false)->UseRealTime();
+    }
+  } else {
+    std::printf("skipped: threads/1|2/synth_5obj: DeploymentConfig has no threads option\n");
   }
 }
 

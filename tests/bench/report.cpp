@@ -227,8 +227,14 @@ int print_summary(const std::vector<RunRecord>& records) {
                 counter(a, "heap_MB_per_frame"), counter(a, "cxx_new_per_frame"),
                 counter(a, "output_allocs"));
   }
-  std::printf("threads: DeploymentConfig has no threads option on this build; the 1 vs 2 "
-              "thread case is not measured\n");
+  const RunRecord* t1 = median_of(records, "threads/1/synth_5obj");
+  const RunRecord* t2 = median_of(records, "threads/2/synth_5obj");
+  if (t1 && t2) {
+    std::printf("threads on synth_5obj (wall): 1 thread %.1f ms, 2 threads %.1f ms, speed-up %.2fx\n",
+                t1->real_ms, t2->real_ms, t1->real_ms / t2->real_ms);
+  } else {
+    std::printf("threads: not measured (no threads option in DeploymentConfig, or filtered out)\n");
+  }
   std::printf("bench summary: %zu benchmarks, %d errors\n", names.size(), errors);
   return errors;
 }
@@ -247,8 +253,7 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
      << "- machine: " << cpu_model() << ", " << std::thread::hardware_concurrency()
      << " cores (shared with other jobs while measuring: figures carry that noise)\n"
      << "- run: `" << in.run_settings << "`; times are the median of the repetitions of the "
-        "process CPU time per frame, single thread (the pipeline has no threads option; "
-        "OMP_NUM_THREADS=1). CPU time rather than wall time because the machine is shared: with "
+        "process CPU time per frame, single thread (the default config; OMP_NUM_THREADS=1). CPU time rather than wall time because the machine is shared: with "
         "a load average above its core count, wall time mostly measures the wait for a core "
         "(the wall-time medians are in the end-to-end table)\n"
      << "- load average (1, 5, 15 min) when the report was written: " << load_average() << "\n\n";
@@ -320,9 +325,18 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
        << " MB resident at peak (process: plugins, file load, one detection) | "
        << (peak <= 150 ? "met" : "**missed** by " + fmt("%.0f", peak - 150) + " MB") << " |\n";
   }
-  md << "| 2 threads ≥ 1.6x on the 5-object frame | not measurable: the pipeline has no threads "
-        "option on this commit (DeploymentConfig) | **missed** (not implemented) |\n"
-     << "| evaluation accuracy unchanged | not measured by this harness (the evaluation suite's "
+  const RunRecord* t1 = median_of(records, "threads/1/synth_5obj");
+  const RunRecord* t2 = median_of(records, "threads/2/synth_5obj");
+  if (t1 && t2) {
+    const double x = t1->real_ms / t2->real_ms;
+    md << "| 2 threads ≥ 1.6x on the 5-object frame | wall time 1 thread " << wall(t1)
+       << " ms, 2 threads " << wall(t2) << " ms: " << fmt("%.2fx", x) << " | "
+       << (x >= 1.6 ? "met" : "**missed**") << " |\n";
+  } else {
+    md << "| 2 threads ≥ 1.6x on the 5-object frame | not measurable: the pipeline has no threads "
+          "option on this commit (no `threads` in DeploymentConfig) | **missed** (not implemented) |\n";
+  }
+  md << "| evaluation accuracy unchanged | not measured by this harness (the evaluation suite's "
         "figures) | – |\n\n";
 
   // ---- side by side --------------------------------------------------------------------------
@@ -486,8 +500,9 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
         "Sec. III (validation included; validation has no entry point of its own, its time is "
         "the `validate` row of the detector's split). `json_output` is `detection_to_json(d, "
         "true).dump(2)`.\n"
-        "- Threads: the 1 vs 2 thread case needs a threads option in the config; there is none "
-        "on this commit, so it is not measured.\n";
+        "- `threads/1|2/synth_5obj`: registered when DeploymentConfig has a `threads` member "
+        "(detected at compile time, tests/bench/bench_pipeline.cpp); wall time, since CPU time "
+        "adds the threads up.\n";
 
   primgrasp::write_file_atomic(out_path.string(), md.str());
   primgrasp::write_file_atomic((out_path.parent_path() / svg_name).string(), svg_plot(series));
