@@ -35,6 +35,7 @@ struct MeshPose {
   Eigen::Vector3d translation = Eigen::Vector3d::Zero();
   Eigen::Vector3d support_normal = Eigen::Vector3d::Zero();  // outward, file frame: becomes -Z
   std::vector<Eigen::Vector2d> support_polygon;  // base frame xy, at z = 0, convex, ccw
+  std::vector<Eigen::Vector3d> hull_vertices;    // of the convex hull, base frame, sorted
   Eigen::Vector3d center_of_mass = Eigen::Vector3d::Zero();  // base frame
   Eigen::Vector3d longest_axis = Eigen::Vector3d::UnitZ();  // principal axis, base frame, unit
   // upright: angle between the support normal and the file's -Z; lateral: angle between the
@@ -56,8 +57,15 @@ struct OrientedBox {
   Eigen::Vector3d extents = Eigen::Vector3d::Zero();   // full lengths along the columns
 };
 
-// CGAL's optimal (minimal-volume) oriented bounding box of the points, with a fixed seed.
+// CGAL's optimal (minimal-volume) oriented bounding box of the points, with a fixed seed; the
+// rotation is searched on at most 500 of them (evenly strided), the extents bound all points.
 OrientedBox oriented_bounding_box(const std::vector<Eigen::Vector3d>& points);
+
+struct Circle {
+  Eigen::Vector2d center = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+  std::size_t inliers = 0;  // points of the last fit
+};
 
 // An AABB tree over the triangles of a placed mesh (base frame).
 class MeshTracer {

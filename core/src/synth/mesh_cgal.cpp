@@ -35,6 +35,10 @@ const double kLateralSlack = std::sin(2.0 * M_PI / 180.0);
 
 double deg2rad(double deg) { return deg * M_PI / 180.0; }
 
+bool lexicographic(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
+  return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
+}
+
 // Distance from p to the left of the directed edge a->b (positive inside a ccw polygon).
 double left_of(const Eigen::Vector2d& a, const Eigen::Vector2d& b, const Eigen::Vector2d& p) {
   const Eigen::Vector2d e = b - a;
@@ -89,10 +93,11 @@ MeshPose rest_pose(const TriangleMesh& mesh, bool lateral, double yaw_deg,
     const auto& p = hull.point(v);
     hull_vertices.emplace_back(p.x(), p.y(), p.z());
   }
+  std::sort(hull_vertices.begin(), hull_vertices.end(), lexicographic);  // independent of CGAL's order
 
   // Every hull face is a candidate support plane; it is stable when the centre of mass projects
   // (along the normal) inside the convex polygon of the hull vertices on that plane.
-  std::vector<SupportFace> stable;
+  std::vector<SupportFace> faces;
   for (auto f : hull.faces()) {
     std::vector<Eigen::Vector3d> corner;
     for (auto v : CGAL::vertices_around_face(hull.halfedge(f), hull)) {
@@ -101,9 +106,7 @@ MeshPose rest_pose(const TriangleMesh& mesh, bool lateral, double yaw_deg,
     }
     // The hull's face order and each face's first corner depend on CGAL's memory layout;
     // sorted corners give the same rounding, and so the same pose, on every run.
-    std::sort(corner.begin(), corner.end(), [](const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
-      return std::lexicographical_compare(a.data(), a.data() + 3, b.data(), b.data() + 3);
-    });
+    std::sort(corner.begin(), corner.end(), lexicographic);
     Eigen::Vector3d cross = (corner[1] - corner[0]).cross(corner[2] - corner[0]);
     if (cross.norm() < 1e-15) continue;  // a sliver
     if (cross.dot(corner[0] - com) < 0.0) cross = -cross;  // outward: the centre is inside
@@ -111,6 +114,10 @@ MeshPose rest_pose(const TriangleMesh& mesh, bool lateral, double yaw_deg,
     face.normal = cross.normalized();
     face.offset = face.normal.dot(corner[0]);
     face.com_height = face.offset - face.normal.dot(com);
+    faces.push_back(std::move(face));
+  }
+  const auto stable = [&](SupportFace& face) {
+    face.contact.clear();
     for (const Eigen::Vector3d& h : hull_vertices) {
       if (face.normal.dot(h) >= face.offset - kContactTolerance) face.contact.push_back(h);
     }
@@ -119,47 +126,56 @@ MeshPose rest_pose(const TriangleMesh& mesh, bool lateral, double yaw_deg,
     std::vector<Robust::Point_2> flat, polygon;
     for (const Eigen::Vector3d& h : face.contact) flat.emplace_back(e1.dot(h), e2.dot(h));
     CGAL::convex_hull_2(flat.begin(), flat.end(), std::back_inserter(polygon));  // ccw
-    if (polygon.size() < 3) continue;
+    if (polygon.size() < 3) return false;
     const Eigen::Vector2d c(e1.dot(com), e2.dot(com));
-    bool inside = true;
-    for (std::size_t i = 0; i < polygon.size() && inside; ++i) {
+    for (std::size_t i = 0; i < polygon.size(); ++i) {
       const auto& a = polygon[i];
       const auto& b = polygon[(i + 1) % polygon.size()];
-      inside = left_of({a.x(), a.y()}, {b.x(), b.y()}, c) > 0.0;
+      if (left_of({a.x(), a.y()}, {b.x(), b.y()}, c) <= 0.0) return false;
     }
-    if (inside) stable.push_back(std::move(face));
+    return true;
+  };
+  // The faces in order of preference; the first stable one is the pose. Ties go to the
+  // lexicographically smaller normal, independent of CGAL's face order. Stability is tested
+  // lazily: a scan of a ball has ~16k hull faces.
+  const auto by = [](auto key) {
+    return [key](const SupportFace& a, const SupportFace& b) {
+      const double ka = key(a), kb = key(b);
+      return ka < kb || (ka == kb && lexicographic(a.normal, b.normal));
+    };
+  };
+  const auto first_stable = [&](std::vector<SupportFace*>& order) -> SupportFace* {
+    for (SupportFace* f : order) {
+      if (stable(*f)) return f;
+    }
+    return nullptr;
+  };
+  MeshPose pose;
+  const Eigen::Vector3d axis = longest_principal_axis(mesh);
+  std::vector<SupportFace*> order;
+  for (SupportFace& f : faces) order.push_back(&f);
+  SupportFace* chosen = nullptr;
+  if (!lateral) {  // nearest the file's -Z
+    std::sort(order.begin(), order.end(),
+              [&](SupportFace* a, SupportFace* b) { return by([](const SupportFace& f) { return f.normal.z(); })(*a, *b); });
+    chosen = first_stable(order);
+  } else {  // the axis most nearly horizontal, then (within kLateralSlack) the lowest centre of mass
+    const auto tilt = [&](const SupportFace& f) { return std::abs(f.normal.dot(axis)); };
+    std::sort(order.begin(), order.end(), [&](SupportFace* a, SupportFace* b) { return by(tilt)(*a, *b); });
+    if (const SupportFace* flattest = first_stable(order)) {
+      const double limit = tilt(*flattest) + kLateralSlack;
+      order.erase(std::remove_if(order.begin(), order.end(),
+                                 [&](SupportFace* f) { return tilt(*f) > limit; }),
+                  order.end());
+      std::sort(order.begin(), order.end(), [&](SupportFace* a, SupportFace* b) {
+        return by([](const SupportFace& f) { return f.com_height; })(*a, *b);
+      });
+      chosen = first_stable(order);
+    }
   }
   // A convex body always has a stable face (the one nearest its centre of mass); only
   // round-off on a degenerate hull could leave none.
-  if (stable.empty()) throw InputError("mesh has no stable face on its convex hull");
-
-  MeshPose pose;
-  const Eigen::Vector3d axis = longest_principal_axis(mesh);
-  const SupportFace* chosen = &stable.front();
-  // Ties (equal keys) go to the lexicographically smaller normal, independent of face order.
-  const auto before = [](const SupportFace& a, const SupportFace& b) {
-    return std::lexicographical_compare(a.normal.data(), a.normal.data() + 3, b.normal.data(),
-                                        b.normal.data() + 3);
-  };
-  if (!lateral) {
-    for (const SupportFace& f : stable) {  // nearest the file's -Z
-      if (f.normal.z() < chosen->normal.z() ||
-          (f.normal.z() == chosen->normal.z() && before(f, *chosen))) {
-        chosen = &f;
-      }
-    }
-  } else {
-    double best_dot = 2.0;
-    for (const SupportFace& f : stable) best_dot = std::min(best_dot, std::abs(f.normal.dot(axis)));
-    double best_height = std::numeric_limits<double>::infinity();
-    for (const SupportFace& f : stable) {
-      if (std::abs(f.normal.dot(axis)) > best_dot + kLateralSlack) continue;
-      if (f.com_height < best_height || (f.com_height == best_height && before(f, *chosen))) {
-        best_height = f.com_height;
-        chosen = &f;
-      }
-    }
-  }
+  if (chosen == nullptr) throw InputError("mesh has no stable face on its convex hull");
   // The shortest rotation taking the support normal to -Z, then (lateral) the longest axis to
   // +X, then the yaw about +Z.
   Eigen::Matrix3d R = Eigen::Quaterniond::FromTwoVectors(chosen->normal, -Eigen::Vector3d::UnitZ())
@@ -178,6 +194,7 @@ MeshPose rest_pose(const TriangleMesh& mesh, bool lateral, double yaw_deg,
   pose.translation = Eigen::Vector3d(position.x() - placed_com.x(), position.y() - placed_com.y(),
                                      chosen->offset);
   pose.support_normal = chosen->normal;
+  for (const Eigen::Vector3d& h : hull_vertices) pose.hull_vertices.push_back(R * h + pose.translation);
   pose.center_of_mass = R * com + pose.translation;
   pose.longest_axis = R * axis;
   pose.tilt_deg = lateral ? std::asin(std::min(1.0, std::abs(pose.longest_axis.z()))) * 180.0 / M_PI
@@ -196,10 +213,14 @@ OrientedBox oriented_bounding_box(const std::vector<Eigen::Vector3d>& points) {
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : points) origin += p;
   origin /= static_cast<double>(points.size());
+  // The rotation search is slow on many hull points (1.7 s for the 8k-vertex scan of a ball):
+  // it sees at most kObbSearchPoints of them, evenly strided; the extents below use all points.
+  constexpr std::size_t kObbSearchPoints = 500;
+  const std::size_t stride = (points.size() + kObbSearchPoints - 1) / kObbSearchPoints;
   std::vector<Robust::Point_3> centred;
-  centred.reserve(points.size());
-  for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3d q = p - origin;
+  centred.reserve(points.size() / stride + 1);
+  for (std::size_t i = 0; i < points.size(); i += stride) {
+    const Eigen::Vector3d q = points[i] - origin;
     centred.emplace_back(q.x(), q.y(), q.z());
   }
   Robust::Aff_transformation_3 transform;

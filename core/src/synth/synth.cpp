@@ -61,25 +61,62 @@ nlohmann::json to_json(const Eigen::Vector2d& v) { return {v.x(), v.y()}; }
 // Meshes read in one render, by resolved path (a scene may place one file several times).
 using MeshCache = std::map<std::string, std::shared_ptr<const synth::TriangleMesh>>;
 
+// Least-squares circle (algebraic: |p|^2 = 2 c.p + k, r^2 = k + |c|^2) through the points,
+// refitted 5 times on the points within max(1 mm, 2.5 * median residual) of the last circle.
+synth::Circle trimmed_circle_fit(const std::vector<Eigen::Vector2d>& points) {
+  std::vector<Eigen::Vector2d> use = points;
+  synth::Circle c;
+  for (int round = 0; round < 6 && use.size() >= 3; ++round) {
+    Eigen::MatrixXd M(use.size(), 3);
+    Eigen::VectorXd b(use.size());
+    for (std::size_t i = 0; i < use.size(); ++i) {
+      M.row(i) << 2 * use[i].x(), 2 * use[i].y(), 1.0;
+      b(i) = use[i].squaredNorm();
+    }
+    const Eigen::Vector3d x = M.colPivHouseholderQr().solve(b);
+    c.center = x.head<2>();
+    c.radius = std::sqrt(std::max(0.0, x(2) + c.center.squaredNorm()));
+    c.inliers = use.size();
+    std::vector<double> residual;
+    for (const Eigen::Vector2d& p : points) residual.push_back(std::abs((p - c.center).norm() - c.radius));
+    std::vector<double> sorted = residual;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double keep = std::max(1e-3, 2.5 * sorted[sorted.size() / 2]);
+    use.clear();
+    for (std::size_t i = 0; i < points.size(); ++i) if (residual[i] <= keep) use.push_back(points[i]);
+  }
+  return c;
+}
+
 // The ideal primitive of a placed mesh from its oriented bounding box (docs/synth.md, "Ground
 // truth of a mesh"): the paper's class decides which fields.
 nlohmann::json mesh_primitive(const std::string& cls, const synth::OrientedBox& box,
-                              const synth::MeshPose& pose, bool lateral) {
+                              const synth::MeshPose& pose) {
   const Eigen::Matrix3d& A = box.axes;
   if (cls == "sphere") {
     return {{"center", to_json(box.center)}, {"radius", box.extents.mean() / 2}};
   }
   if (cls == "cylinder") {
-    // Axis: the box axis nearest base +Z (upright) or nearest the longest principal axis
-    // (lateral); radius: half the mean of the two other extents; height: the extent along it.
-    const Eigen::Vector3d ref = lateral ? pose.longest_axis : Eigen::Vector3d::UnitZ();
+    // Axis: the box axis nearest the file's +Z as placed (the scans stand on their base, z up).
+    const Eigen::Vector3d ref = pose.rotation.col(2);
     Eigen::Index i;
     (A.transpose() * ref).cwiseAbs().maxCoeff(&i);
     Eigen::Vector3d axis = A.col(i);
     if (axis.dot(ref) < 0) axis = -axis;
-    const double radius = (box.extents.sum() - box.extents[i]) / 4;
-    return {{"center", to_json(box.center)}, {"axis", to_json(axis)}, {"radius", radius},
-            {"height", box.extents[i]}};
+    // Radius: half the mean of the two other box extents; height: the extent along the axis;
+    // centre: the box centre. For an object with a handle the box includes the handle, so
+    // `body_fit` adds a circle through the hull vertices projected along the axis (the outer
+    // surface), refitted on the vertices near it.
+    const Eigen::Vector3d e1 = axis.unitOrthogonal(), e2 = axis.cross(e1);
+    std::vector<Eigen::Vector2d> flat;
+    for (const Eigen::Vector3d& h : pose.hull_vertices) flat.emplace_back(e1.dot(h), e2.dot(h));
+    const synth::Circle circle = trimmed_circle_fit(flat);
+    const double along = axis.dot(box.center);
+    const Eigen::Vector3d fit_center = circle.center.x() * e1 + circle.center.y() * e2 + along * axis;
+    return {{"center", to_json(box.center)}, {"axis", to_json(axis)},
+            {"radius", (box.extents.sum() - box.extents[i]) / 4}, {"height", box.extents[i]},
+            {"body_fit", {{"center", to_json(fit_center)}, {"radius", circle.radius},
+                          {"vertices", circle.inliers}}}};
   }
   if (cls == "box") {
     // Columns as an analytic box: the most vertical box axis last (pointing up).
@@ -125,7 +162,8 @@ Renderable build_mesh(const synth::ObjectSpec& o, std::size_t k, MeshCache& cach
     lo = lo.cwiseMin(placed.back());
     hi = hi.cwiseMax(placed.back());
   }
-  const synth::OrientedBox box = synth::oriented_bounding_box(placed);
+  // The hull's vertices have the same bounding boxes as the mesh, and are fewer.
+  const synth::OrientedBox box = synth::oriented_bounding_box(pose.hull_vertices);
 
   Renderable r;
   r.kind = Renderable::Kind::kMesh;
@@ -155,7 +193,7 @@ Renderable build_mesh(const synth::ObjectSpec& o, std::size_t k, MeshCache& cach
                     {"extents", to_json(box.extents)}}},
            {"vertices", mesh.vertices.size()},
            {"triangles", mesh.faces.size()}};
-  truth["primitive"] = mesh_primitive(o.mesh_class, box, pose, o.lateral);
+  truth["primitive"] = mesh_primitive(o.mesh_class, box, pose);
   return r;
 }
 
