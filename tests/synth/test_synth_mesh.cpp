@@ -184,6 +184,21 @@ TEST(SynthMesh, UprightAndLateralDifferForAnElongatedObject) {
   EXPECT_GT(std::abs(vec3(o[0]["longest_axis"]).z()), 0.98);
 }
 
+// Objects without a pose "on the side" still get a defined lateral pose (docs/synth.md): a flat
+// box whose longest axis is horizontal already stays flat; a ball rests on a stable face.
+TEST(SynthMesh, LateralWithoutASideIsDefined) {
+  REQUIRE_YCB();
+  const std::string scene = std::string(kTinySensor) + "objects:\n"
+      "  - {type: mesh, file: " + ycb("gelatin_box") + ", position: [0, 0], rest: lateral, class: box}\n"
+      "  - {type: mesh, file: " + ycb("tennis_ball") + ", position: [0.2, 0], rest: lateral, class: sphere}\n";
+  const SynthResult r = render_scene_string(scene, "flat.yaml");
+  const auto& o = r.ground_truth["objects"];
+  // DATA.md: gelatin box 89 x 73 x 30 mm; lying flat its top is ~30 mm (2 mm for the scan).
+  EXPECT_NEAR(top_of(o[0]), 0.030, 0.002);
+  EXPECT_LT(o[0]["tilt_deg"].get<double>(), 2.0);
+  EXPECT_NEAR(top_of(o[1]), 0.0667, 0.002);  // the ball's diameter, whatever face it rests on
+}
+
 TEST(SynthMesh, TomatoSoupCanIdealCylinder) {
   REQUIRE_YCB();
   const SynthResult r = render_scene_string(
