@@ -16,6 +16,7 @@
 #include "primgrasp/intent.h"
 #include "primgrasp/output.h"
 #include "primgrasp/registry.h"
+#include "primgrasp/testing/intent_conformance.h"
 
 namespace primgrasp {
 namespace {
@@ -79,15 +80,15 @@ TEST(DistanceOrientation, FactoryNamesTheBadKey) {
 
 // ---- goal_inference ----------------------------------------------------------------------------
 
-struct Run {
+struct ScoreRun {
   std::vector<std::vector<double>> confidences;
 };
 
-Run run(const IntentScorer& s, const std::vector<IntentCandidate>& c,
+ScoreRun run_scorer(const IntentScorer& s, const std::vector<IntentCandidate>& c,
         const std::vector<EndEffectorSample>& xs) {
   std::vector<double> state(s.state_size() * c.size()), out(c.size());
   s.reset(c.data(), c.size(), state.data());
-  Run r;
+  ScoreRun r;
   for (std::size_t i = 0; i < xs.size(); ++i) {
     s.update(xs[i], i ? &xs[i - 1] : nullptr, c.data(), c.size(), state.data(), out.data());
     r.confidences.push_back(out);
@@ -106,7 +107,7 @@ TEST(GoalInference, PosteriorOfTheGoalBeingApproachedRisesMonotonically) {
   const auto s = make_goal_inference(json::object());
   const std::vector<IntentCandidate> c{candidate(0, 0, {0.3, 0, 0}), candidate(1, 0, {-0.3, 0, 0}),
                                        candidate(2, 0, {0, 0.3, 0})};
-  const Run r = run(*s, c, line({0, -0.3, 0.2}, {0.3, 0, 0}, 50));
+  const ScoreRun r = run_scorer(*s, c, line({0, -0.3, 0.2}, {0.3, 0, 0}, 50));
   for (std::size_t i = 1; i < r.confidences.size(); ++i) {
     EXPECT_GT(r.confidences[i][0], r.confidences[i - 1][0]) << "step " << i;
     double sum = 0.0;
@@ -119,7 +120,7 @@ TEST(GoalInference, PosteriorOfTheGoalBeingApproachedRisesMonotonically) {
 TEST(GoalInference, MotionTowardNeitherOfTwoSymmetricGoalsLeavesThemEqual) {
   const auto s = make_goal_inference(json::object());
   const std::vector<IntentCandidate> c{candidate(0, 0, {0.2, 0, 0}), candidate(1, 0, {-0.2, 0, 0})};
-  const Run r = run(*s, c, line({0, 0.4, 0.3}, {0, 0.0, 0.1}, 40));
+  const ScoreRun r = run_scorer(*s, c, line({0, 0.4, 0.3}, {0, 0.0, 0.1}, 40));
   for (const auto& v : r.confidences) EXPECT_NEAR(v[0], v[1], 1e-9);
 }
 
@@ -127,7 +128,7 @@ TEST(GoalInference, StoppingAtTheNearerOfTwoCollinearGoalsSelectsIt) {
   // Progress alone cannot tell A from B behind it (same progress); the proximity term does.
   const auto s = make_goal_inference(json::object());
   const std::vector<IntentCandidate> c{candidate(0, 0, {0.2, 0, 0}), candidate(1, 0, {0.4, 0, 0})};
-  const Run r = run(*s, c, line({0, 0, 0}, {0.2, 0, 0}, 40));
+  const ScoreRun r = run_scorer(*s, c, line({0, 0, 0}, {0.2, 0, 0}, 40));
   EXPECT_GT(r.confidences.back()[0], 0.8);
 }
 
@@ -136,10 +137,10 @@ TEST(GoalInference, AChangeOfMindIsFollowed) {
   const std::vector<IntentCandidate> c{candidate(0, 0, {0.3, 0, 0}), candidate(1, 0, {-0.3, 0, 0})};
   std::vector<EndEffectorSample> xs = line({0, 0.3, 0}, {0.25, 0.05, 0}, 40);
   const std::vector<EndEffectorSample> back = line({0.25, 0.05, 0}, {-0.3, 0, 0}, 60, xs.back().t + 0.02);
-  const Run first = run(*s, c, xs);
+  const ScoreRun first = run_scorer(*s, c, xs);
   EXPECT_GT(first.confidences.back()[0], 0.99);
   xs.insert(xs.end(), back.begin() + 1, back.end());
-  const Run r = run(*s, c, xs);
+  const ScoreRun r = run_scorer(*s, c, xs);
   EXPECT_GT(r.confidences.back()[1], 0.99);
 }
 
@@ -151,7 +152,7 @@ TEST(GoalInference, OrientationProgressSeparatesGoalsAtOnePosition) {
   for (int i = 0; i <= 40; ++i) {
     xs.push_back(sample(0.02 * i, Eigen::Vector3d(0.2 * i / 40.0, 0, 0), rz(45.0 + 45.0 * i / 40.0)));
   }
-  const Run r = run(*s, c, xs);
+  const ScoreRun r = run_scorer(*s, c, xs);
   EXPECT_GT(r.confidences.back()[1], 0.9);
 }
 
@@ -408,6 +409,51 @@ TEST(RollPitchYaw, RecoversZyxAnglesOfTheRelativeRotation) {
   EXPECT_NEAR(rpy.y(), -20.0, 1e-9);
   EXPECT_NEAR(rpy.z(), 30.0, 1e-9);
   EXPECT_NEAR(roll_pitch_yaw_difference(a, a).norm(), 0.0, 1e-12);
+}
+
+}  // namespace
+}  // namespace primgrasp
+
+// ---- conformance of the new kind ---------------------------------------------------------------
+
+namespace primgrasp {
+namespace {
+
+TEST(IntentScorerConformance, BothPluginsPass) {
+  for (const PluginDescriptor* d : {distance_orientation_descriptor(), goal_inference_descriptor()}) {
+    const auto descriptor = testing::check_intent_scorer_descriptor(d);
+    EXPECT_TRUE(descriptor.passed()) << d->name << "\n" << descriptor.message();
+    const auto behaviour = testing::check_intent_scorer(*d->make_intent_scorer(nlohmann::json::object()));
+    EXPECT_TRUE(behaviour.passed()) << d->name << "\n" << behaviour.message();
+  }
+}
+
+// The kit catches a scorer that writes confidences outside [0, 1] and keeps state outside the
+// buffer (a test of the test).
+class LeakyScorer final : public IntentScorer {
+ public:
+  const std::string& name() const override { return name_; }
+  std::size_t state_size() const override { return 0; }
+  void reset(const IntentCandidate*, std::size_t, double*) const override {}
+  void update(const EndEffectorSample&, const EndEffectorSample*, const IntentCandidate*,
+              std::size_t n, double*, double* c) const override {
+    ++calls_;
+    for (std::size_t i = 0; i < n; ++i) c[i] = 2.0 + static_cast<double>(calls_ % 7);
+  }
+
+ private:
+  std::string name_ = "leaky";
+  mutable long calls_ = 0;
+};
+
+TEST(IntentScorerConformance, KitCatchesABrokenScorer) {
+  const auto r = testing::check_intent_scorer(LeakyScorer{});
+  EXPECT_FALSE(r.passed());
+  EXPECT_THAT(r.message(), HasSubstr("is not in [0, 1]"));
+  EXPECT_THAT(r.message(), HasSubstr("differs"));
+  PluginDescriptor d = *goal_inference_descriptor();
+  d.make_robot_adapter = [](const nlohmann::json&) -> std::unique_ptr<RobotAdapter> { return nullptr; };
+  EXPECT_THAT(testing::check_intent_scorer_descriptor(&d).message(), HasSubstr("another kind's factory"));
 }
 
 }  // namespace

@@ -18,11 +18,13 @@ TEST(IntentEvaluation, GoalInferenceMeetsTheTargetsOnASmallRun) {
   o.per_scene = 4;
   o.seed = 7;
   o.base = load_intent_config("", registry);
+  o.users = {"blended"};  // the user model, to which the targets apply
   const EvalResult r = run_evaluation(o, registry);
   ASSERT_EQ(r.summaries.size(), 2u);
   ASSERT_GE(r.scenes, 3);
   const ScorerSummary& gi = r.summaries[1];
   ASSERT_EQ(gi.scorer, "goal_inference");
+  ASSERT_EQ(gi.user, "blended");
   ASSERT_EQ(gi.trajectories, 12);
   // Target >= 95% final correct; on 12 trajectories that allows no miss, one miss would be
   // 91.7%. One miss is tolerated here (binomial spread of a 12-sample run around a true rate just

@@ -25,11 +25,11 @@ std::string f(double v, int precision) {
 
 std::string summary_table(const EvalResult& r) {
   std::ostringstream s;
-  s << "| scorer | trajectories | final g* correct | median stable from (path) | stable by 60% "
+  s << "| user | scorer | trajectories | final g* correct | median stable from (path) | stable by 60% "
        "| mean abs dR | mean abs dP | mean abs dY (deg) | mean dT | median dT (cm) |\n"
-       "|---|---|---|---|---|---|---|---|---|---|\n";
+       "|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ScorerSummary& m : r.summaries) {
-    s << "| " << m.scorer << " | " << m.trajectories << " | " << m.final_correct << " ("
+    s << "| " << m.user << " | " << m.scorer << " | " << m.trajectories << " | " << m.final_correct << " ("
       << f(100.0 * m.rate(), 1) << "%) | " << f(100.0 * m.median_stable_fraction, 1) << "% | "
       << f(100.0 * m.stable_by_60, 1) << "% | " << f(m.mean_abs_rpy_deg.x(), 2) << " | "
       << f(m.mean_abs_rpy_deg.y(), 2) << " | " << f(m.mean_abs_rpy_deg.z(), 2) << " | "
@@ -41,11 +41,12 @@ std::string summary_table(const EvalResult& r) {
 // Table VI style: the first trajectories of the run, per scorer.
 std::string table_vi(const EvalResult& r, int rows) {
   std::ostringstream s;
-  s << "| trajectory | candidates | intended | scorer | g* | dR (deg) | dP (deg) | dY (deg) | dT (cm) |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
+  s << "| trajectory | user | candidates | intended | scorer | g* | dR (deg) | dP (deg) | dY (deg) | dT (cm) |\n"
+       "|---|---|---|---|---|---|---|---|---|---|\n";
   for (const EvalRow& row : r.rows) {
     if (row.trajectory >= rows) break;
-    s << "| " << row.trajectory << " | " << row.candidates << " | " << row.intended_grasp.object
+    if (row.user != r.summaries.front().user) continue;
+    s << "| " << row.trajectory << " | " << row.user << " | " << row.candidates << " | " << row.intended_grasp.object
       << ":" << row.intended_grasp.grasp << " | " << row.scorer << " | ";
     if (row.outcome.selected < 0) {
       s << "none | | | | |\n";
@@ -74,12 +75,11 @@ int run_intent_simulate(const IntentSimulateArgs& args) {
 
   // CSV: one row per trajectory and scorer.
   std::ostringstream csv;
-  csv << "trajectory,scene,scorer,candidates,intended_object,intended_grasp,selected_object,"
+  csv << "trajectory,scene,user,scorer,candidates,intended_object,intended_grasp,selected_object,"
          "selected_grasp,final_correct,stable_fraction,dR_deg,dP_deg,dY_deg,dT_cm\n";
-  nlohmann::json rows = nlohmann::json::array();
   for (const EvalRow& row : r.rows) {
     const ReplayOutcome& o = row.outcome;
-    csv << row.trajectory << "," << row.scene << "," << row.scorer << "," << row.candidates << ","
+    csv << row.trajectory << "," << row.scene << "," << row.user << "," << row.scorer << "," << row.candidates << ","
         << row.intended_grasp.object << "," << row.intended_grasp.grasp << ","
         << (o.selected < 0 ? -1 : row.selected_grasp.object) << ","
         << (o.selected < 0 ? -1 : row.selected_grasp.grasp) << "," << (o.final_correct ? 1 : 0)
@@ -95,7 +95,8 @@ int run_intent_simulate(const IntentSimulateArgs& args) {
                         {"switch_dwell_s", options.base.tracker.switch_dwell_s}};
   summary["scorers"] = nlohmann::json::array();
   for (const ScorerSummary& m : r.summaries) {
-    summary["scorers"].push_back({{"scorer", m.scorer},
+    summary["scorers"].push_back({{"user", m.user},
+                                  {"scorer", m.scorer},
                                   {"trajectories", m.trajectories},
                                   {"final_correct", m.final_correct},
                                   {"final_correct_rate", m.rate()},
@@ -132,7 +133,11 @@ int run_intent_simulate(const IntentSimulateArgs& args) {
          << r.scenes_skipped << " scenes skipped for fewer than 2 candidate grasps); "
          << f(r.mean_candidates, 1) << " candidate grasps per scene on average. Each simulated "
          << "user picks one candidate at random and approaches it (noisy minimum-jerk transport "
-         << "to the pre-grasp, slower final approach). Tracker: switch_margin "
+         << "to the pre-grasp, slower final approach), as two user models on the same scenes, "
+         << "start poses and intended grasps: `blended` rotates the gripper while moving (the "
+         << "issue's model; the targets apply to it), `modes` is a stress test of a joystick "
+         << "user who translates first with the start orientation, then turns in place, then "
+         << "approaches (intent.md). Tracker: switch_margin "
          << options.base.tracker.switch_margin << ", switch_dwell_s "
          << options.base.tracker.switch_dwell_s << "; scorer parameters at their defaults "
          << "(chosen as intent.md explains, not on these trajectories).\n\n"
@@ -141,11 +146,12 @@ int run_intent_simulate(const IntentSimulateArgs& args) {
          << "and stays it to the end (100% when the final g* is wrong). dR, dP, dY: roll, pitch "
          << "and yaw of R_h^T R_g* between the final end-effector pose g_h and the selected grasp "
          << "g*; dT: distance between their positions (the paper's Table VI).\n\n"
-         << "Targets (issue 6): goal_inference final g* correct >= 95%; intended grasp top and "
-         << "stable by 60% of the path in the median.\n\n"
+         << "Targets (issue 6, `blended` users): goal_inference final g* correct >= 95%; intended "
+         << "grasp top and stable by 60% of the path in the median.\n\n"
          << "## Table VI style, first trajectories\n\n" << table_vi(r, 10)
-         << "\n## Confidence over one trajectory\n\n![shares over the path](" << svg_name
-         << ")\n";
+         << "\n## Confidence over one trajectory\n\nThe first trajectory (`blended` user): each "
+         << "candidate's share (confidence / sum) over the share of the path covered.\n\n"
+         << "![shares over the path](" << svg_name << ")\n";
     write_file_atomic(args.markdown, page.str());
   }
   std::cout << table;

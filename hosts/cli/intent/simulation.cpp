@@ -136,8 +136,12 @@ SimTrajectory simulate_user(const SimScene& scene, int intended, std::mt19937_64
   const Eigen::Vector3d p_pre = p_goal - o.pre_grasp_distance * approach;
 
   const double t1 = std::max(1.0, (p_pre - p0).norm() / o.transport_speed);
+  // "modes": a pause for turning in place between transport and final approach.
+  const double t_rot = o.mode_switching
+                           ? std::max(0.5, rotation_angle(q0, q_goal) / (o.rotation_speed_deg * kDeg))
+                           : 0.0;
   const double t2 = std::max(0.5, o.pre_grasp_distance / o.approach_speed);
-  const double total = t1 + t2;
+  const double total = t1 + t_rot + t2;
   const Eigen::Vector3d bend = normal3(rng, o.deviation_sd);
   const Eigen::Vector3d wobble_axis = random_axis(rng);
   const double wobble_hz = uniform(rng, 0.3, 0.7);
@@ -152,9 +156,12 @@ SimTrajectory simulate_user(const SimScene& scene, int intended, std::mt19937_64
     if (t <= t1) {
       const double s = min_jerk(t / t1);
       p = p0 + s * (p_pre - p0) + std::sin(kPi * s) * bend;
-      q = q0.slerp(s, q_goal);
+      q = o.mode_switching ? q0 : q0.slerp(s, q_goal);
+    } else if (t <= t1 + t_rot) {
+      p = p_pre;
+      q = q0.slerp(min_jerk((t - t1) / t_rot), q_goal);
     } else {
-      const double s = min_jerk((t - t1) / t2);
+      const double s = min_jerk((t - t1 - t_rot) / t2);
       p = p_pre + s * (p_goal - p_pre);
       q = q_goal;
     }
@@ -213,11 +220,17 @@ EvalResult run_evaluation(const EvalOptions& options, PluginRegistry& registry) 
     const nlohmann::json config =
         name == options.base.scorer ? options.base.scorer_config : nlohmann::json(nullptr);
     scorers.push_back(make_intent_scorer(registry, name, config, options.base.source));
-    result.summaries.push_back(ScorerSummary{});
-    result.summaries.back().scorer = name;
   }
-  std::vector<std::vector<double>> stable(scorers.size());
-  std::vector<std::vector<double>> dts(scorers.size());
+  const std::size_t kinds = options.users.size() * scorers.size();
+  for (const std::string& user : options.users) {
+    for (const std::string& name : options.scorers) {
+      result.summaries.push_back(ScorerSummary{});
+      result.summaries.back().user = user;
+      result.summaries.back().scorer = name;
+    }
+  }
+  std::vector<std::vector<double>> stable(kinds);
+  std::vector<std::vector<double>> dts(kinds);
   int done = 0;
   double candidates_sum = 0.0;
   const int max_scenes = 4 * (options.trajectories / std::max(1, options.per_scene) + 1);
@@ -235,43 +248,51 @@ EvalResult run_evaluation(const EvalOptions& options, PluginRegistry& registry) 
     for (int j = 0; j < options.per_scene && done < options.trajectories; ++j, ++done) {
       const int intended = std::uniform_int_distribution<int>(
           0, static_cast<int>(scene.candidates.size()) - 1)(rng);
-      const SimTrajectory trajectory = simulate_user(scene, intended, rng);
-      for (std::size_t k = 0; k < scorers.size(); ++k) {
-        const bool trace = done == 0;
-        EvalRow row;
-        row.scene = s;
-        row.trajectory = done;
-        row.scorer = options.scorers[k];
-        row.candidates = static_cast<int>(scene.candidates.size());
-        row.intended = intended;
-        row.outcome = replay(trajectory, trackers[k], trace);
-        row.intended_grasp = scene.candidates[static_cast<std::size_t>(intended)];
-        if (row.outcome.selected >= 0) {
-          row.selected_grasp = scene.candidates[static_cast<std::size_t>(row.outcome.selected)];
+      for (std::size_t u = 0; u < options.users.size(); ++u) {
+        SimUserOptions user;
+        user.mode_switching = options.users[u] == "modes";
+        // Each user model draws from its own stream, so adding one leaves the others unchanged.
+        std::mt19937_64 user_rng(rng() ^ (0x9e3779b97f4a7c15ULL * (u + 1)));
+        const SimTrajectory trajectory = simulate_user(scene, intended, user_rng, user);
+        for (std::size_t k = 0; k < scorers.size(); ++k) {
+          const std::size_t idx = u * scorers.size() + k;
+          const bool trace = done == 0 && u == 0;
+          EvalRow row;
+          row.scene = s;
+          row.trajectory = done;
+          row.user = options.users[u];
+          row.scorer = options.scorers[k];
+          row.candidates = static_cast<int>(scene.candidates.size());
+          row.intended = intended;
+          row.outcome = replay(trajectory, trackers[k], trace);
+          row.intended_grasp = scene.candidates[static_cast<std::size_t>(intended)];
+          if (row.outcome.selected >= 0) {
+            row.selected_grasp = scene.candidates[static_cast<std::size_t>(row.outcome.selected)];
+          }
+          ScorerSummary& sum = result.summaries[idx];
+          ++sum.trajectories;
+          sum.final_correct += row.outcome.final_correct ? 1 : 0;
+          stable[idx].push_back(row.outcome.stable_fraction);
+          sum.stable_by_60 += row.outcome.stable_fraction <= 0.6 ? 1.0 : 0.0;
+          sum.mean_abs_rpy_deg += row.outcome.rpy_deg.cwiseAbs();
+          sum.mean_dt_cm += row.outcome.dt_cm;
+          dts[idx].push_back(row.outcome.dt_cm);
+          if (trace) {
+            EvalResult::Trace t;
+            t.scorer = row.scorer;
+            t.path_fraction = trajectory.path_fraction;
+            t.shares = row.outcome.shares;
+            t.candidates = scene.candidates;
+            t.intended = intended;
+            result.traces.push_back(std::move(t));
+            row.outcome.shares.clear();
+          }
+          result.rows.push_back(std::move(row));
         }
-        ScorerSummary& sum = result.summaries[k];
-        ++sum.trajectories;
-        sum.final_correct += row.outcome.final_correct ? 1 : 0;
-        stable[k].push_back(row.outcome.stable_fraction);
-        sum.stable_by_60 += row.outcome.stable_fraction <= 0.6 ? 1.0 : 0.0;
-        sum.mean_abs_rpy_deg += row.outcome.rpy_deg.cwiseAbs();
-        sum.mean_dt_cm += row.outcome.dt_cm;
-        dts[k].push_back(row.outcome.dt_cm);
-        if (trace) {
-          EvalResult::Trace t;
-          t.scorer = row.scorer;
-          t.path_fraction = trajectory.path_fraction;
-          t.shares = row.outcome.shares;
-          t.candidates = scene.candidates;
-          t.intended = intended;
-          result.traces.push_back(std::move(t));
-          row.outcome.shares.clear();
-        }
-        result.rows.push_back(std::move(row));
       }
     }
   }
-  for (std::size_t k = 0; k < scorers.size(); ++k) {
+  for (std::size_t k = 0; k < kinds; ++k) {
     ScorerSummary& sum = result.summaries[k];
     if (sum.trajectories == 0) continue;
     sum.median_stable_fraction = median(stable[k]);
@@ -285,7 +306,7 @@ EvalResult run_evaluation(const EvalOptions& options, PluginRegistry& registry) 
 }
 
 std::string confidence_svg(const std::vector<EvalResult::Trace>& traces) {
-  const double w = 640, panel_h = 220, left = 60, right = 170, top = 30, gap = 50;
+  const double w = 760, panel_h = 220, left = 60, right = 190, top = 30, gap = 50;
   const double pw = w - left - right;
   const double ph = panel_h - top - 30;
   const double h = traces.size() * (panel_h + gap - 20);
@@ -298,7 +319,7 @@ std::string confidence_svg(const std::vector<EvalResult::Trace>& traces) {
     const EvalResult::Trace& t = traces[p];
     const double y0 = p * (panel_h + gap - 20) + top;
     s << "<text x=\"" << left << "\" y=\"" << y0 - 10 << "\" font-size=\"13\">" << t.scorer
-      << ": share of each candidate grasp over the path (intended: object "
+      << ": share of each candidate grasp (intended: object "
       << t.candidates[static_cast<std::size_t>(t.intended)].object << " grasp "
       << t.candidates[static_cast<std::size_t>(t.intended)].grasp << ", thick)</text>\n";
     s << "<rect x=\"" << left << "\" y=\"" << y0 << "\" width=\"" << pw << "\" height=\"" << ph

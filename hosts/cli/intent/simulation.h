@@ -45,6 +45,12 @@ struct SimUserOptions {
   double orientation_jitter_deg = 1.5;  // per sample
   double final_position_sd = 0.01;    // m per axis: where the user stops relative to g_p
   double final_angle_sd_deg = 8.0;    // the user's final orientation error (random axis)
+  // "modes" user (a 3-axis joystick switches between translation and rotation, as in the
+  // paper's study): translate to the pre-grasp keeping the start orientation, then rotate in
+  // place at rotation_speed_deg, then the final approach. Default "blended": rotate while
+  // moving, with the transport's time profile.
+  bool mode_switching = false;
+  double rotation_speed_deg = 30.0;   // deg/s, "modes" only
 };
 
 struct SimTrajectory {
@@ -76,10 +82,12 @@ struct EvalOptions {
   int per_scene = 5;
   std::uint64_t seed = 1;
   std::vector<std::string> scorers{"distance_orientation", "goal_inference"};
+  std::vector<std::string> users{"blended", "modes"};  // SimUserOptions::mode_switching off / on
   IntentConfig base;  // tracker options (scorer settings for the scorer named in it)
 };
 
 struct ScorerSummary {
+  std::string user;
   std::string scorer;
   int trajectories = 0;
   int final_correct = 0;
@@ -91,9 +99,10 @@ struct ScorerSummary {
   double rate() const { return trajectories > 0 ? double(final_correct) / trajectories : 0.0; }
 };
 
-struct EvalRow {  // one trajectory, one scorer
+struct EvalRow {  // one trajectory, one user model, one scorer
   int scene = 0;
   int trajectory = 0;
+  std::string user;
   std::string scorer;
   int candidates = 0;
   int intended = -1;
@@ -103,12 +112,12 @@ struct EvalRow {  // one trajectory, one scorer
 };
 
 struct EvalResult {
-  std::vector<ScorerSummary> summaries;
+  std::vector<ScorerSummary> summaries;  // user-major: summaries[u * scorers + k]
   std::vector<EvalRow> rows;
   int scenes = 0;
   int scenes_skipped = 0;  // fewer than 2 candidate grasps detected
   double mean_candidates = 0.0;
-  // The trace of the first trajectory, per scorer, for the plot.
+  // The trace of the first trajectory of the first user model, per scorer, for the plot.
   struct Trace {
     std::string scorer;
     std::vector<double> path_fraction;
