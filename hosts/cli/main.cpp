@@ -45,23 +45,7 @@ int main(int argc, char** argv) {
   CLI::App* summary_cmd = app.add_subcommand("summary", "print a short summary of a detection JSON");
   summary_cmd->add_option("detection", summary_file, "detection JSON")->required();
 
-  IntentArgs intent;
-  CLI::App* intent_cmd = app.add_subcommand(
-      "intent", "replay a teleoperation trajectory: confidence of each grasp and g* (docs/intent.md)");
-  intent_cmd->add_option("detection", intent.detection, "detection JSON (primgrasp detect)");
-  intent_cmd->add_option("trajectory", intent.trajectory, "CSV t,x,y,z,qx,qy,qz,qw or JSON lines, base frame");
-  intent_cmd->add_option("--output", intent.output, "write the steps, g* and deltas as JSON here");
-  intent_cmd->add_option("--scorer", intent.scorer, "intent_scorer plugin (default: the config's, goal_inference)");
-  intent_cmd->add_option("--config", intent.config, "intent config YAML (schemas/intent.schema.json)");
-  intent_cmd->add_flag("--quiet", intent.quiet, "print only the final g* and deltas");
-  IntentSimulateArgs simulate;
-  CLI::App* simulate_cmd = intent_cmd->add_subcommand("simulate", "evaluate the scorers on simulated users");
-  simulate_cmd->add_option("--trajectories", simulate.trajectories, "number of simulated trajectories (200)");
-  simulate_cmd->add_option("--per-scene", simulate.per_scene, "trajectories per random scene (5)");
-  simulate_cmd->add_option("--seed", simulate.seed, "seed of scenes and users (1)");
-  simulate_cmd->add_option("--output", simulate.output_dir, "directory for the CSV, JSON and SVG");
-  simulate_cmd->add_option("--markdown", simulate.markdown, "results page to write (with an SVG beside it)");
-  simulate_cmd->add_option("--config", simulate.config, "intent config YAML");
+  IntentCommand intent(app);  // `intent` and `intent simulate` (hosts/cli/intent)
 
   try {
     app.parse(argc, argv);
@@ -83,15 +67,7 @@ int main(int argc, char** argv) {
     if (*check_cmd) return run_config_check(config_file);
     if (*default_cmd) return run_config_default();
     if (*summary_cmd) return run_summary(summary_file);
-    if (*simulate_cmd) return run_intent_simulate(simulate);
-    if (*intent_cmd) {
-      if (intent.detection.empty() || intent.trajectory.empty()) {
-        std::cerr << "primgrasp: intent: DETECTION.json and TRAJECTORY.csv are required "
-                     "(or `intent simulate`; see primgrasp intent --help)\n";
-        return kExitUsage;
-      }
-      return run_intent(intent);
-    }
+    if (intent.parsed()) return intent.run();
   } catch (const primgrasp::ConfigError& e) {
     std::cerr << "primgrasp: config error: " << e.what() << "\n";
     return kExitUsage;

@@ -4,6 +4,10 @@
 
 #include <string>
 
+namespace CLI {
+class App;
+}
+
 namespace primgrasp::cli {
 
 struct IntentArgs {
@@ -26,5 +30,22 @@ struct IntentSimulateArgs {
 
 int run_intent(const IntentArgs& args);
 int run_intent_simulate(const IntentSimulateArgs& args);
+
+// Registers `intent` (with its `simulate` subcommand) on the CLI; after parsing, parsed() says
+// whether it was given and run() runs it (a usage error, exit 2, without both positionals).
+class IntentCommand {
+ public:
+  explicit IntentCommand(CLI::App& app);  // the options bind to members: not copyable
+  IntentCommand(const IntentCommand&) = delete;
+  IntentCommand& operator=(const IntentCommand&) = delete;
+  bool parsed() const;
+  int run() const;
+
+ private:
+  IntentArgs intent_;
+  IntentSimulateArgs simulate_;
+  CLI::App* intent_cmd_ = nullptr;
+  CLI::App* simulate_cmd_ = nullptr;
+};
 
 }  // namespace primgrasp::cli

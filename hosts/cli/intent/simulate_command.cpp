@@ -26,12 +26,14 @@ std::string f(double v, int precision) {
 std::string summary_table(const EvalResult& r) {
   std::ostringstream s;
   s << "| user | scorer | trajectories | final g* correct | median stable from (path) | stable by 60% "
+       "| right from the start | median stable from, the others "
        "| mean abs dR | mean abs dP | mean abs dY (deg) | mean dT | median dT (cm) |\n"
-       "|---|---|---|---|---|---|---|---|---|---|---|\n";
+       "|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const ScorerSummary& m : r.summaries) {
     s << "| " << m.user << " | " << m.scorer << " | " << m.trajectories << " | " << m.final_correct << " ("
       << f(100.0 * m.rate(), 1) << "%) | " << f(100.0 * m.median_stable_fraction, 1) << "% | "
-      << f(100.0 * m.stable_by_60, 1) << "% | " << f(m.mean_abs_rpy_deg.x(), 2) << " | "
+      << f(100.0 * m.stable_by_60, 1) << "% | " << m.initially_correct << " | "
+      << f(100.0 * m.median_stable_fraction_rest, 1) << "% | " << f(m.mean_abs_rpy_deg.x(), 2) << " | "
       << f(m.mean_abs_rpy_deg.y(), 2) << " | " << f(m.mean_abs_rpy_deg.z(), 2) << " | "
       << f(m.mean_dt_cm, 2) << " | " << f(m.median_dt_cm, 2) << " |\n";
   }
@@ -102,6 +104,8 @@ int run_intent_simulate(const IntentSimulateArgs& args) {
                                   {"final_correct_rate", m.rate()},
                                   {"median_stable_fraction", m.median_stable_fraction},
                                   {"stable_by_60_rate", m.stable_by_60},
+                                  {"initially_correct", m.initially_correct},
+                                  {"median_stable_fraction_others", m.median_stable_fraction_rest},
                                   {"mean_abs_dR_deg", m.mean_abs_rpy_deg.x()},
                                   {"mean_abs_dP_deg", m.mean_abs_rpy_deg.y()},
                                   {"mean_abs_dY_deg", m.mean_abs_rpy_deg.z()},
@@ -130,7 +134,7 @@ int run_intent_simulate(const IntentSimulateArgs& args) {
          << "[intent.md](intent.md)).\n\n"
          << "Data: " << r.scenes << " random synthetic scenes of 3-4 objects rendered by the "
          << "virtual sensor with Kinect noise and detected by the Detector with the default config ("
-         << r.scenes_skipped << " scenes skipped for fewer than 2 candidate grasps); "
+         << "scenes skipped for fewer than 2 candidate grasps: " << r.scenes_skipped << "); "
          << f(r.mean_candidates, 1) << " candidate grasps per scene on average. Each simulated "
          << "user picks one candidate at random and approaches it (noisy minimum-jerk transport "
          << "to the pre-grasp, slower final approach), as two user models on the same scenes, "
@@ -143,9 +147,15 @@ int run_intent_simulate(const IntentSimulateArgs& args) {
          << "(chosen as intent.md explains, not on these trajectories).\n\n"
          << "## Summary\n\n" << table
          << "\n\"Stable from\": the share of the path covered when g* becomes the intended grasp "
-         << "and stays it to the end (100% when the final g* is wrong). dR, dP, dY: roll, pitch "
+         << "and stays it to the end (100% when the final g* is wrong). \"Right from the start\": "
+         << "trajectories whose intended grasp is g* already at the first sample (the start pose "
+         << "is nearest to it in the scorer's terms); the next column is the median of \"stable "
+         << "from\" over the other trajectories, where the scorer had to change its mind. dR, dP, dY: roll, pitch "
          << "and yaw of R_h^T R_g* between the final end-effector pose g_h and the selected grasp "
-         << "g*; dT: distance between their positions (the paper's Table VI).\n\n"
+         << "g*; dT: distance between their positions (the paper's Table VI). When g* is the "
+         << "intended grasp these deltas are the simulated user's own final error (N(0, 1 cm) per "
+         << "axis, 8 deg about a random axis, plus jitter), so they check the bookkeeping rather "
+         << "than measure the detector against people as the paper's pilot study did.\n\n"
          << "Targets (issue 6, `blended` users): goal_inference final g* correct >= 95%; intended "
          << "grasp top and stable by 60% of the path in the median.\n\n"
          << "## Table VI style, first trajectories\n\n" << table_vi(r, 10)

@@ -196,6 +196,7 @@ ReplayOutcome replay(const SimTrajectory& trajectory, IntentTracker& tracker, bo
   }
   r.selected = tracker.best();
   r.final_correct = r.selected == trajectory.intended;
+  r.initially_correct = n > 0 && best[0] == trajectory.intended;
   if (r.final_correct) {
     std::size_t first = n - 1;
     while (first > 0 && best[first - 1] == trajectory.intended) --first;
@@ -230,6 +231,7 @@ EvalResult run_evaluation(const EvalOptions& options, PluginRegistry& registry) 
     }
   }
   std::vector<std::vector<double>> stable(kinds);
+  std::vector<std::vector<double>> stable_rest(kinds);
   std::vector<std::vector<double>> dts(kinds);
   int done = 0;
   double candidates_sum = 0.0;
@@ -273,6 +275,11 @@ EvalResult run_evaluation(const EvalOptions& options, PluginRegistry& registry) 
           ++sum.trajectories;
           sum.final_correct += row.outcome.final_correct ? 1 : 0;
           stable[idx].push_back(row.outcome.stable_fraction);
+          if (row.outcome.initially_correct) {
+            ++sum.initially_correct;
+          } else {
+            stable_rest[idx].push_back(row.outcome.stable_fraction);
+          }
           sum.stable_by_60 += row.outcome.stable_fraction <= 0.6 ? 1.0 : 0.0;
           sum.mean_abs_rpy_deg += row.outcome.rpy_deg.cwiseAbs();
           sum.mean_dt_cm += row.outcome.dt_cm;
@@ -296,6 +303,7 @@ EvalResult run_evaluation(const EvalOptions& options, PluginRegistry& registry) 
     ScorerSummary& sum = result.summaries[k];
     if (sum.trajectories == 0) continue;
     sum.median_stable_fraction = median(stable[k]);
+    sum.median_stable_fraction_rest = median(stable_rest[k]);
     sum.stable_by_60 /= sum.trajectories;
     sum.mean_abs_rpy_deg /= sum.trajectories;
     sum.mean_dt_cm /= sum.trajectories;

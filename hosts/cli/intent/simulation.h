@@ -66,6 +66,7 @@ SimTrajectory simulate_user(const SimScene& scene, int intended, std::mt19937_64
 struct ReplayOutcome {
   int selected = -1;               // final g*
   bool final_correct = false;
+  bool initially_correct = false;  // g* at the first sample is already the intended grasp
   double stable_fraction = 1.0;    // path fraction from which g* is the intended one to the end
                                    // (1 when the final g* is wrong)
   Eigen::Vector3d rpy_deg = Eigen::Vector3d::Constant(kNaN);  // Table VI: R_h^T R_g*
@@ -93,6 +94,8 @@ struct ScorerSummary {
   int final_correct = 0;
   double median_stable_fraction = 1.0;
   double stable_by_60 = 0.0;           // share of trajectories stable by 60% of the path
+  int initially_correct = 0;           // g* right from the first sample (start nearest to it)
+  double median_stable_fraction_rest = 1.0;  // the median over the other trajectories
   Eigen::Vector3d mean_abs_rpy_deg = Eigen::Vector3d::Zero();
   double mean_dt_cm = 0.0;
   double median_dt_cm = 0.0;
