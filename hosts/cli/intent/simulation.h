@@ -45,6 +45,12 @@ struct SimUserOptions {
   double orientation_jitter_deg = 1.5;  // per sample
   double final_position_sd = 0.01;    // m per axis: where the user stops relative to g_p
   double final_angle_sd_deg = 8.0;    // the user's final orientation error (random axis)
+  // "modes" user (a 3-axis joystick switches between translation and rotation, as in the
+  // paper's study): translate to the pre-grasp keeping the start orientation, then rotate in
+  // place at rotation_speed_deg, then the final approach. Default "blended": rotate while
+  // moving, with the transport's time profile.
+  bool mode_switching = false;
+  double rotation_speed_deg = 30.0;   // deg/s, "modes" only
 };
 
 struct SimTrajectory {
@@ -60,6 +66,7 @@ SimTrajectory simulate_user(const SimScene& scene, int intended, std::mt19937_64
 struct ReplayOutcome {
   int selected = -1;               // final g*
   bool final_correct = false;
+  bool initially_correct = false;  // g* at the first sample is already the intended grasp
   double stable_fraction = 1.0;    // path fraction from which g* is the intended one to the end
                                    // (1 when the final g* is wrong)
   Eigen::Vector3d rpy_deg = Eigen::Vector3d::Constant(kNaN);  // Table VI: R_h^T R_g*
@@ -76,24 +83,29 @@ struct EvalOptions {
   int per_scene = 5;
   std::uint64_t seed = 1;
   std::vector<std::string> scorers{"distance_orientation", "goal_inference"};
+  std::vector<std::string> users{"blended", "modes"};  // SimUserOptions::mode_switching off / on
   IntentConfig base;  // tracker options (scorer settings for the scorer named in it)
 };
 
 struct ScorerSummary {
+  std::string user;
   std::string scorer;
   int trajectories = 0;
   int final_correct = 0;
   double median_stable_fraction = 1.0;
   double stable_by_60 = 0.0;           // share of trajectories stable by 60% of the path
+  int initially_correct = 0;           // g* right from the first sample (start nearest to it)
+  double median_stable_fraction_rest = 1.0;  // the median over the other trajectories
   Eigen::Vector3d mean_abs_rpy_deg = Eigen::Vector3d::Zero();
   double mean_dt_cm = 0.0;
   double median_dt_cm = 0.0;
   double rate() const { return trajectories > 0 ? double(final_correct) / trajectories : 0.0; }
 };
 
-struct EvalRow {  // one trajectory, one scorer
+struct EvalRow {  // one trajectory, one user model, one scorer
   int scene = 0;
   int trajectory = 0;
+  std::string user;
   std::string scorer;
   int candidates = 0;
   int intended = -1;
@@ -103,12 +115,12 @@ struct EvalRow {  // one trajectory, one scorer
 };
 
 struct EvalResult {
-  std::vector<ScorerSummary> summaries;
+  std::vector<ScorerSummary> summaries;  // user-major: summaries[u * scorers + k]
   std::vector<EvalRow> rows;
   int scenes = 0;
   int scenes_skipped = 0;  // fewer than 2 candidate grasps detected
   double mean_candidates = 0.0;
-  // The trace of the first trajectory, per scorer, for the plot.
+  // The trace of the first trajectory of the first user model, per scorer, for the plot.
   struct Trace {
     std::string scorer;
     std::vector<double> path_fraction;
