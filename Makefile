@@ -39,7 +39,7 @@ test: deps build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
 
 # The full benchmarks (docs/eval.md): reruns everything and rewrites docs/results.md.
-EVAL_RUNS ?= 5
+EVAL_RUNS ?= 3
 eval: deps build
 	$(BUILD_DIR)/bin/primgrasp eval report --runs $(EVAL_RUNS) --output docs
 

@@ -30,6 +30,7 @@ Catalogue load_catalogue(const std::string& path) {
     e.source = o.at("source").get<std::string>();
     e.poses = o.at("poses").get<std::vector<std::string>>();
     e.object = o.at("object");
+    e.ideal_grasps = o.at("ideal_grasps").get<bool>();
     e.line = objects[i].Mark().line + 1;
     const std::string where = config::location(objects[i], path);
     if (!names.insert(e.name).second) {

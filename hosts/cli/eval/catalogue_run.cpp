@@ -63,6 +63,7 @@ struct Worker {
     r.yaw_deg = view.yaw_deg;
     r.run = view.run;
     r.seed = view.seed;
+    r.ideal_grasps = view.entry->ideal_grasps;
     const SynthResult scene = render_scene_string(yaml, view.entry->name);
     const nlohmann::json& truth = scene.ground_truth.at("objects").at(0);
     const auto label = truth.at("label").get<std::uint32_t>();
@@ -83,7 +84,7 @@ struct Worker {
     if (match == nullptr) return r;
     r.delta = match->delta;
     r.detected = match->primitive ? match->primitive->type : "none";
-    if (!with_grasps || r.detected != r.expected) return r;
+    if (!with_grasps || r.detected != r.expected || !r.ideal_grasps) return r;
 
     const Eigen::Matrix4d truth_to_base =
         d.camera_to_base * mat4(scene.ground_truth.at("camera_to_base")).inverse();
@@ -275,7 +276,7 @@ std::vector<GraspRow> grasp_table(const std::vector<ViewResult>& views) {
   std::map<std::string, Acc> acc;
   Acc all;
   for (const ViewResult& v : views) {
-    if (v.expected == "other" || v.detected != v.expected) continue;
+    if (v.expected == "other" || v.detected != v.expected || !v.ideal_grasps) continue;
     if (!acc.count(v.object)) order.push_back(v.object);
     Acc& a = acc[v.object];
     for (const GraspError& g : v.grasps) {

@@ -20,6 +20,7 @@ struct CatalogueEntry {
   std::string expected;            // sphere | cylinder | box | other (the paper's convention)
   std::string source;              // where the size comes from
   std::vector<std::string> poses;  // upright, lateral
+  bool ideal_grasps = true;        // false: the truth's ideal primitive is not the shape
   nlohmann::json object;           // scene-object snippet (docs/synth.md), without position
   int line = 0;                    // line in the catalogue file, for messages
 };
@@ -71,6 +72,7 @@ struct ViewResult {
   std::vector<std::string> ideal_missing;       // ideal labels with no detected grasp
   std::vector<std::string> detected_extra;      // detected labels with no ideal grasp
   double detect_ms = 0;
+  bool ideal_grasps = true;  // of the catalogue entry
 };
 
 struct CatalogueRunOptions {

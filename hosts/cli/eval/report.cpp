@@ -1,4 +1,5 @@
 // The eval commands' outputs: text tables, JSON/CSV, docs/results.md (docs/eval.md).
+#include <sys/resource.h>
 #include <sys/utsname.h>
 
 #include <algorithm>
@@ -10,6 +11,8 @@
 #include <fstream>
 #include <iomanip>
 #include <iostream>
+#include <map>
+#include <set>
 #include <sstream>
 
 #include "eval.h"
@@ -63,7 +66,7 @@ std::string classify_markdown(const CatalogueRun& run, int runs) {
 
 std::string grasps_markdown(const CatalogueRun& run) {
   std::ostringstream s;
-  s << "| object | #grasps | |δR| deg | |δP| deg | |δY| deg | δT cm | ideal label missing | extra detected label |\n"
+  s << "| object | #grasps | \\|δR\\| deg | \\|δP\\| deg | \\|δY\\| deg | δT cm | ideal label missing | extra detected label |\n"
        "|---|---|---|---|---|---|---|---|\n";
   for (const GraspRow& r : grasp_table(run.views)) {
     const bool all = r.object == "all";
@@ -288,6 +291,10 @@ int run_eval_report(const EvalArgs& args) {
 
   utsname u{};
   uname(&u);
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  const double cpu_s = usage.ru_utime.tv_sec + usage.ru_stime.tv_sec +
+                       (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec) * 1e-6;
   const std::string src = PRIMGRASP_EVAL_SOURCE_DIR;
   std::ostringstream md;
   md << "# Results\n\n"
@@ -297,7 +304,8 @@ int run_eval_report(const EvalArgs& args) {
      << (command_output("git -C '" + src + "' status --porcelain --untracked-files=no") == "unknown" ? "" : " (with uncommitted changes)")
      << "\n- machine: " << u.machine << ", " << cpu_model() << "\n"
      << "- threads: " << o.threads << "; wall time of the whole run: " << f(total_s) << " s (catalogue "
-     << f(run.wall_s) << " s, " << run.views.size() << " views)\n"
+     << f(run.wall_s) << " s, " << run.views.size() << " views); CPU time (user + system) " << f(cpu_s)
+     << " s -- the machine is shared, so the wall time includes other processes' load\n"
      << "- config: " << (args.config.empty() ? std::string("the defaults") : args.config)
      << "; runs per object pose and yaw: " << o.runs << " (seed = 1 + run * yaws + yaw index)\n"
      << "- intent: see [results-intent.md](results-intent.md)\n\n";
@@ -323,12 +331,53 @@ int run_eval_report(const EvalArgs& args) {
      << "| no object type below 90 % | worst " << a.worst_object << " " << f(a.worst_percent) << " % | "
      << met(a.worst_percent >= 90.0) << " |\n"
      << "| mean δT <= 1.0 cm | " << pm(all.d_t) << " cm | " << met(all.d_t.mean <= 1.0) << " |\n"
-     << "| mean |δR|, |δP|, |δY| <= 3 deg | " << pm(all.d_roll) << ", " << pm(all.d_pitch) << ", " << pm(all.d_yaw)
+     << "| mean \\|δR\\|, \\|δP\\|, \\|δY\\| <= 3 deg | " << pm(all.d_roll) << ", " << pm(all.d_pitch) << ", " << pm(all.d_yaw)
      << " deg | " << met(all.d_roll.mean <= 3 && all.d_pitch.mean <= 3 && all.d_yaw.mean <= 3) << " |\n"
      << "| mOSD: >= 90 % of non-touching objects segmented | " << segmented << "/" << eligible << " = "
      << f(seg_pct) << " % | " << met(seg_pct >= 90) << " |\n"
      << "| mOSD: >= 95 % of those classified as expected | " << correct << "/" << checked << " = " << f(cls_pct)
      << " % | " << met(cls_pct >= 95) << " |\n\n";
+  // Where the classification misses: per object below 90 %, the wrong classes and their Delta.
+  md << "## Where the targets are missed, and why\n\n"
+     << "Every threshold is the config default (Table I bands: sphere [0, 0.10], cylinder (0.10, 0.40], "
+        "box (0.40, 1]); nothing was tuned on these clouds. A view is misclassified when the selection "
+        "stage's Delta (Eq. 5) of the object's cluster falls in another primitive's band, or when the "
+        "selected primitive's fit fails (none). Objects below 90 %, with the Delta of their wrong views:\n\n"
+     << "| object | wrong views | detected as | Delta of the wrong views (min - max) |\n|---|---|---|---|\n";
+  int listed = 0;
+  for (const ClassRow& r : class_table(run.views)) {
+    if (r.expected == "other" || !(r.percent_correct < 90.0)) continue;
+    ++listed;
+    std::map<std::string, int> wrong;
+    double lo = INFINITY, hi = -INFINITY;
+    int n = 0;
+    for (const ViewResult& v : run.views) {
+      if (v.object != r.object || v.detected == v.expected) continue;
+      ++n;
+      ++wrong[v.detected];
+      if (std::isfinite(v.delta)) {
+        lo = std::min(lo, v.delta);
+        hi = std::max(hi, v.delta);
+      }
+    }
+    std::string as;
+    for (const auto& [cls, k] : wrong) as += (as.empty() ? "" : ", ") + cls + " " + std::to_string(k);
+    md << "| " << r.object << " | " << n << "/" << r.poses << " | " << as << " | "
+       << (std::isfinite(lo) ? f(lo, 2) + " - " + f(hi, 2) : std::string("n/a")) << " |\n";
+  }
+  if (listed == 0) md << "| (none) | | | |\n";
+  md << "\nmOSD objects not classified as expected (segmented, non-touching):\n\n"
+     << "| file | object id | expected | detected | IoU |\n|---|---|---|---|---|\n";
+  listed = 0;
+  for (const SceneResult& sc : scenes)
+    for (const SceneObjectResult& ob : sc.objects) {
+      if (ob.touching || !ob.segmented || sc.expect.empty() || ob.detected == sc.expect) continue;
+      ++listed;
+      md << "| " << std::filesystem::path(sc.file).filename().string() << " | " << ob.id << " | " << sc.expect
+         << " | " << ob.detected << " | " << f(ob.best_iou, 2) << " |\n";
+    }
+  if (listed == 0) md << "| (none) | | | | |\n";
+  md << "\n";
   md << "## Classification on the catalogue (Table V)\n\n"
      << "Every object alone at look_at [0, 0] (0.75 m in front of the sensor's foot, optical centre 0.75 m "
         "above the table, Kinect 640x480, f = 525 px, Kinect axial noise), each allowed pose, yaw 0, 45, -45, 90 deg, "
@@ -339,6 +388,17 @@ int run_eval_report(const EvalArgs& args) {
      << "Correctly classified views only; per semantic group (label) present in both the ideal and the detected "
         "grasps. Mean ± standard error of the mean over all matched grasps.\n\n"
      << grasps_markdown(run) << "\n";
+  {
+    std::set<std::string> excluded;
+    for (const ViewResult& v : run.views)
+      if (!v.ideal_grasps) excluded.insert(v.object);
+    if (!excluded.empty()) {
+      md << "Not measured (`ideal_grasps: false` in the catalogue: the ground truth's ideal primitive "
+            "is not the object's shape, see the catalogue's comment):";
+      for (const std::string& e : excluded) md << " " << e;
+      md << ".\n\n";
+    }
+  }
   md << "## Labelled real scenes (mOSD)\n\n" << scenes_markdown(scenes) << "\n";
   for (const std::string& p : pictures) md << "![" << p << "](results/" << p << ")\n\n";
   md << "Machine-readable: [catalogue.json](results/catalogue.json), [catalogue.csv](results/catalogue.csv), "
