@@ -1,7 +1,9 @@
 // primgrasp_bench: the benchmark harness of issue 7 (docs/performance.md).
 //
 //   primgrasp_bench [--benchmark_* flags] [--bench-smoke] [--bench-report=FILE.md
-//                   --bench-profile=CALLGRIND.txt --bench-commit=SHA]
+//                   --bench-profile=CALLGRIND.txt --bench-commit=SHA
+//                   --bench-memory-scenes=mug,learn33 (default: every scene)
+//                   --bench-merge=EARLIER.json (an earlier --benchmark_out of this binary)]
 //   primgrasp_bench --bench-peak-memory=SCENE,VARIANT   (one fresh process per memory figure)
 //   primgrasp_bench --bench-detect-once=SCENE           (what callgrind profiles)
 #include <unistd.h>
@@ -10,6 +12,7 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -124,15 +127,19 @@ std::string self_exe() {
   return n > 0 ? std::string(buf.data(), static_cast<std::size_t>(n)) : "primgrasp_bench";
 }
 
-std::vector<PeakMemory> measure_memory() {
+// `only`: comma-separated scene names, empty for every scene.
+std::vector<PeakMemory> measure_memory(const std::string& only) {
+  auto wanted = [&](const std::string& name) {
+    return only.empty() || ("," + only + ",").find("," + name + ",") != std::string::npos;
+  };
   std::vector<std::pair<std::string, std::string>> jobs;
   for (const SceneSpec& s : all_scenes()) {
-    if (!scene_available(s)) continue;
+    if (!scene_available(s) || !wanted(s.name)) continue;
     jobs.emplace_back(s.name, "primgrasp");
   }
   for (const char* s : {"mug", "learn33"}) {
     const SceneSpec* spec = find_scene(s);
-    if (!spec || !scene_available(*spec)) continue;
+    if (!spec || !scene_available(*spec) || !wanted(s)) continue;
     jobs.emplace_back(s, "reference_full");
     jobs.emplace_back(s, "reference_voxel");
   }
@@ -170,7 +177,7 @@ std::vector<PeakMemory> measure_memory() {
 }  // namespace bench
 
 int main(int argc, char** argv) {
-  std::string report, profile, commit = "unknown", peak, once;
+  std::string report, profile, commit = "unknown", peak, once, memory_scenes, merge;
   std::string settings = "primgrasp_bench";
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
@@ -185,7 +192,8 @@ int main(int argc, char** argv) {
       bench::set_smoke_mode(true);
     } else if (value("--bench-report", report) || value("--bench-profile", profile) ||
                value("--bench-commit", commit) || value("--bench-peak-memory", peak) ||
-               value("--bench-detect-once", once)) {
+               value("--bench-detect-once", once) ||
+               value("--bench-memory-scenes", memory_scenes) || value("--bench-merge", merge)) {
       continue;
     } else {
       if (a.rfind("--benchmark_out", 0) != 0) settings += " " + a;
@@ -202,15 +210,24 @@ int main(int argc, char** argv) {
     bench::register_stage_benchmarks();
     bench::CollectingReporter reporter;
     benchmark::RunSpecifiedBenchmarks(&reporter);
-    const int errors = bench::print_summary(reporter.records());
+    // --bench-merge=FILE: an earlier run's JSON joins this one; this run wins on a name in both.
+    std::vector<bench::RunRecord> records;
+    if (!merge.empty()) {
+      std::set<std::string> fresh;
+      for (const bench::RunRecord& r : reporter.records()) fresh.insert(r.name);
+      for (bench::RunRecord& r : bench::read_results_json(merge))
+        if (!fresh.count(r.name)) records.push_back(std::move(r));
+    }
+    records.insert(records.end(), reporter.records().begin(), reporter.records().end());
+    const int errors = bench::print_summary(records);
     if (!report.empty()) {
       bench::ReportInputs in;
       in.output_path = report;
       in.profile_path = profile;
       in.commit = commit;
       in.run_settings = settings;
-      in.memory = bench::measure_memory();
-      bench::write_report(reporter.records(), in);
+      in.memory = bench::measure_memory(memory_scenes);
+      bench::write_report(records, in);
     }
     benchmark::Shutdown();
     return errors == 0 ? 0 : 1;
@@ -223,5 +240,8 @@ int main(int argc, char** argv) {
   } catch (const primgrasp::PluginError& e) {
     std::fprintf(stderr, "primgrasp_bench: %s\n", e.what());
     return 4;
+  } catch (const std::runtime_error& e) {  // e.g. --bench-merge of an unreadable file
+    std::fprintf(stderr, "primgrasp_bench: %s\n", e.what());
+    return 3;
   }
 }

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <thread>
 
+#include <nlohmann/json.hpp>
+
 #include "primgrasp/io.h"
 #include "scenes.h"
 
@@ -157,7 +159,8 @@ std::string profile_excerpt(const std::string& path, int top) {
       continue;
     }
     if (table && line.find_first_not_of("- ") != std::string::npos) {
-      o << line << "\n";
+      // C++ signatures run to hundreds of characters; the start names the function.
+      o << (line.size() > 170 ? line.substr(0, 167) + "..." : line) << "\n";
       ++rows;
     }
   }
@@ -194,6 +197,42 @@ const RunRecord* median_of(const std::vector<RunRecord>& records, const std::str
     }
   }
   return plain == 1 ? single : nullptr;
+}
+
+std::vector<RunRecord> read_results_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw std::runtime_error("cannot read benchmark results '" + path + "'");
+  nlohmann::json j;
+  try {
+    in >> j;
+  } catch (const std::exception& e) {
+    throw std::runtime_error("cannot read benchmark results '" + path + "': " + e.what());
+  }
+  static const std::set<std::string> kNotCounters = {
+      "family_index", "per_family_instance_index", "repetitions", "repetition_index", "threads",
+      "iterations", "real_time", "cpu_time"};
+  std::vector<RunRecord> out;
+  for (const nlohmann::json& b : j.value("benchmarks", nlohmann::json::array())) {
+    RunRecord r;
+    // Registered names have three parts (kind/variant/scene); the rest are Google Benchmark's.
+    const std::string run_name = b.value("run_name", "");
+    std::size_t cut = 0;
+    for (int part = 0; part < 3 && cut != std::string::npos; ++part)
+      cut = run_name.find('/', cut == 0 && part == 0 ? 0 : cut + 1);
+    r.name = run_name.substr(0, cut);
+    r.aggregate = b.value("run_type", "") == "aggregate" ? b.value("aggregate_name", "") : "";
+    const std::string unit = b.value("time_unit", "ms");
+    const double scale = unit == "ns" ? 1e-6 : unit == "us" ? 1e-3 : unit == "s" ? 1e3 : 1.0;
+    r.real_ms = b.value("real_time", 0.0) * scale;
+    r.cpu_ms = b.value("cpu_time", 0.0) * scale;
+    r.iterations = b.value("iterations", 0LL);
+    r.error = b.value("error_occurred", false);
+    r.error_message = b.value("error_message", "");
+    for (const auto& [key, v] : b.items())
+      if (v.is_number() && !kNotCounters.count(key)) r.counters[key] = v.get<double>();
+    out.push_back(std::move(r));
+  }
+  return out;
 }
 
 int print_summary(const std::vector<RunRecord>& records) {
@@ -256,7 +295,17 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
         "process CPU time per frame, single thread (the default config; OMP_NUM_THREADS=1). CPU time rather than wall time because the machine is shared: with "
         "a load average above its core count, wall time mostly measures the wait for a core "
         "(the wall-time medians are in the end-to-end table)\n"
-     << "- load average (1, 5, 15 min) when the report was written: " << load_average() << "\n\n";
+     << "- load average (1, 5, 15 min) when the report was written: " << load_average() << "\n";
+  int single = 0;
+  for (const RunRecord& r : records)
+    if (r.aggregate.empty() && r.name.rfind("e2e/primgrasp/", 0) == 0) {
+      const RunRecord* m = median_of(records, r.name);
+      if (m && m->aggregate.empty()) ++single;
+    }
+  if (single > 0)
+    md << "- " << single << " primgrasp end-to-end figures come from one repetition (the mean "
+          "over its iterations), not a median of repetitions: see the run line\n";
+  md << "\n";
 
   // ---- targets -------------------------------------------------------------------------------
   const std::vector<const SceneSpec*> reals = real_scenes(records);

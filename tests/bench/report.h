@@ -34,6 +34,11 @@ class CollectingReporter : public benchmark::ConsoleReporter {
 // The median of a benchmark's repetitions, or its only run; nullptr when it did not run.
 const RunRecord* median_of(const std::vector<RunRecord>& records, const std::string& name);
 
+// The runs of an earlier `--benchmark_out=FILE --benchmark_out_format=json` of this binary
+// (to write one report from several runs, e.g. a re-run of a few benchmarks). Throws
+// std::runtime_error naming the file when it cannot be read.
+std::vector<RunRecord> read_results_json(const std::string& path);
+
 struct PeakMemory {
   std::string scene, variant;
   long rss_before_kb = -1;   // resident after loading the scene and building the detector
