@@ -3,7 +3,7 @@
 //   primgrasp_bench [--benchmark_* flags] [--bench-smoke] [--bench-report=FILE.md
 //                   --bench-profile=CALLGRIND.txt --bench-commit=SHA
 //                   --bench-memory-scenes=mug,learn33 (default: every scene)
-//                   --bench-merge=EARLIER.json (an earlier --benchmark_out of this binary)]
+//                   --bench-merge=A.json,B.json (earlier --benchmark_out files of this binary)]
 //   primgrasp_bench --bench-peak-memory=SCENE,VARIANT   (one fresh process per memory figure)
 //   primgrasp_bench --bench-detect-once=SCENE           (what callgrind profiles)
 #include <unistd.h>
@@ -13,6 +13,7 @@
 #include <cstring>
 #include <fstream>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -215,8 +216,17 @@ int main(int argc, char** argv) {
     if (!merge.empty()) {
       std::set<std::string> fresh;
       for (const bench::RunRecord& r : reporter.records()) fresh.insert(r.name);
-      for (bench::RunRecord& r : bench::read_results_json(merge))
-        if (!fresh.count(r.name)) records.push_back(std::move(r));
+      std::stringstream files(merge);  // comma-separated; an earlier file loses to a later one
+      std::vector<std::vector<bench::RunRecord>> runs;
+      for (std::string file; std::getline(files, file, ',');)
+        if (!file.empty()) runs.push_back(bench::read_results_json(file));
+      for (std::size_t i = 0; i < runs.size(); ++i) {
+        std::set<std::string> later = fresh;
+        for (std::size_t k = i + 1; k < runs.size(); ++k)
+          for (const bench::RunRecord& r : runs[k]) later.insert(r.name);
+        for (bench::RunRecord& r : runs[i])
+          if (!later.count(r.name)) records.push_back(std::move(r));
+      }
     }
     records.insert(records.end(), reporter.records().begin(), reporter.records().end());
     const int errors = bench::print_summary(records);

@@ -6,6 +6,7 @@
 #include <ctime>
 #include <filesystem>
 #include <fstream>
+#include <regex>
 #include <set>
 #include <sstream>
 #include <thread>
@@ -202,9 +203,15 @@ const RunRecord* median_of(const std::vector<RunRecord>& records, const std::str
 std::vector<RunRecord> read_results_json(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw std::runtime_error("cannot read benchmark results '" + path + "'");
+  // Google Benchmark writes non-finite counters (e.g. the stddev of one run) as bare NaN / inf,
+  // which is not JSON: read them as null.
+  std::stringstream text;
+  text << in.rdbuf();
+  static const std::regex kNonFinite(R"(:\s*-?(nan|NaN|inf|Inf|infinity)\b)");
+  const std::string cleaned = std::regex_replace(text.str(), kNonFinite, ": null");
   nlohmann::json j;
   try {
-    in >> j;
+    j = nlohmann::json::parse(cleaned);
   } catch (const std::exception& e) {
     throw std::runtime_error("cannot read benchmark results '" + path + "': " + e.what());
   }
