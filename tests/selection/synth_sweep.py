@@ -8,7 +8,8 @@ count of wrong classes per method. Objects: spheres, closed cylinders upright / 
 mugs with a handle, boxes at yaw 0-90, several sizes, positions and noise seeds -- not the
 objects asserted in tests/selection.
 
-usage: synth_sweep.py BUILD_DIR [WORK_DIR]
+usage: synth_sweep.py BUILD_DIR [WORK_DIR] [extra]
+  extra: instead, short wide closed cylinders (tins, closed "bowls") and more spheres
 """
 import itertools, json, os, random, subprocess, sys
 
@@ -18,19 +19,33 @@ os.makedirs(work, exist_ok=True)
 cli = os.path.join(build, "bin", "primgrasp")
 rng = random.Random(7)
 
-objects = []
-for r in (0.028, 0.038, 0.047):
-    objects.append(("sphere", {"type": "sphere", "radius": r}))
-for (r, h) in ((0.026, 0.11), (0.033, 0.12), (0.042, 0.09), (0.05, 0.16)):
-    objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h}))
-    objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
-                                 "pose": "lateral", "yaw_deg": rng.choice([0, 30, 60, 90])}))
-for (r, h, d) in ((0.038, 0.1, 90), (0.042, 0.09, 20), (0.036, 0.11, 160)):
-    objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
-                                 "handle": {"direction_deg": d, "reach": 0.028, "tube": 0.006}}))
-for (size, yaw) in itertools.product(((0.08, 0.06, 0.19), (0.22, 0.16, 0.06), (0.07, 0.07, 0.07),
-                                      (0.16, 0.04, 0.11)), (0, 30, 45, 80)):
-    objects.append(("box", {"type": "box", "size": list(size), "yaw_deg": yaw}))
+def base_objects():
+    objects = []
+    for r in (0.028, 0.038, 0.047):
+        objects.append(("sphere", {"type": "sphere", "radius": r}))
+    for (r, h) in ((0.026, 0.11), (0.033, 0.12), (0.042, 0.09), (0.05, 0.16)):
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h}))
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
+                                     "pose": "lateral", "yaw_deg": rng.choice([0, 30, 60, 90])}))
+    for (r, h, d) in ((0.038, 0.1, 90), (0.042, 0.09, 20), (0.036, 0.11, 160)):
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
+                                     "handle": {"direction_deg": d, "reach": 0.028, "tube": 0.006}}))
+    for (size, yaw) in itertools.product(((0.08, 0.06, 0.19), (0.22, 0.16, 0.06),
+                                          (0.07, 0.07, 0.07), (0.16, 0.04, 0.11)), (0, 30, 45, 80)):
+        objects.append(("box", {"type": "box", "size": list(size), "yaw_deg": yaw}))
+    return objects
+
+
+def extra_objects():
+    objects = []
+    for (r, h) in ((0.06, 0.05), (0.08, 0.055), (0.07, 0.08), (0.045, 0.04)):
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h}))
+    for r in (0.033, 0.042, 0.06):
+        objects.append(("sphere", {"type": "sphere", "radius": r}))
+    return objects
+
+
+objects = extra_objects() if len(sys.argv) > 3 and sys.argv[3] == "extra" else base_objects()
 
 def config(method):
     path = os.path.join(work, method + ".yaml")
@@ -64,7 +79,8 @@ for k, (truth, obj) in enumerate(objects):
     expl = ", ".join("%s %.2f" % kv for kv in (o.get("explained") or {}).items())
     desc = "%s %s" % (truth, {k: v for k, v in obj.items() if k not in ("type", "position")})
     mark = lambda m: row[m][0] if row[m][0] == truth else "**%s**" % row[m][0]
-    print("| %s | %.3f | %s | %s | %s | %s |" % (desc, o.get("delta") or float("nan"),
+    delta = o.get("delta")
+    print("| %s | %.3f | %s | %s | %s | %s |" % (desc, float("nan") if delta is None else delta,
           o.get("band", "-"), mark("paper"), mark("compare"), expl))
 print()
 for m in methods:

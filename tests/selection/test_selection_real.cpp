@@ -2,9 +2,11 @@
 // Each test runs the whole Detector at the default config on a shipped scene and prints the
 // figures ([real] lines); it skips when ../shared/data is absent. Targets that the current
 // selection misses stay asserted in a DISABLED_ test (run with --gtest_also_run_disabled_tests)
-// instead of being weakened.
+// instead of being weakened. PRIMGRASP_SELECTION_METHOD=paper runs the same tests with the
+// paper's Table I selection (the "before" figures of docs/primitives.md).
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -29,9 +31,16 @@ const fs::path kScenes = fs::path(PRIMGRASP_SHARED_DATA_DIR) / "scenes";
   const fs::path var = kScenes / (rel);                                           \
   if (!fs::exists(var)) GTEST_SKIP() << "shared data missing: " << var
 
+DeploymentConfig default_config(PluginRegistry& registry) {
+  const char* method = std::getenv("PRIMGRASP_SELECTION_METHOD");
+  const std::string yaml =
+      method != nullptr ? "selection: {method: " + std::string(method) + "}\n" : "{}\n";
+  return load_config_string(yaml, "deploy.yaml", registry);
+}
+
 Detection detect_default(const fs::path& file) {
   PluginRegistry registry;
-  const DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
+  const DeploymentConfig config = default_config(registry);
   return Detector(config, registry).detect(load_cloud(file.string()), file.string());
 }
 
@@ -140,7 +149,7 @@ MosdScore score_mosd(const std::vector<std::string>& names, const std::string& e
     const fs::path file = kScenes / "mosd" / name;
     const PointCloud cloud = load_cloud(file.string());
     PluginRegistry registry;
-    const DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
+    const DeploymentConfig config = default_config(registry);
     const Detection d = Detector(config, registry).detect(cloud, file.string());
     std::map<int, std::vector<int>> objects;
     for (std::size_t i = 0; i < cloud.size(); ++i) {

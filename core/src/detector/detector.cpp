@@ -60,6 +60,59 @@ struct Detector::Impl {
     return out;
   }
 
+  // selection.method compare (docs/primitives.md): fit each candidate on an even subsample of
+  // at most selection.max_points points (bounds the cost; the chosen one is refitted on the whole
+  // cluster), score it by the fraction of the subsample within fit_tolerance of its solid
+  // (Primitive::surface_distances; -1 when the fit fails) and return the index into `cands` of
+  // the winner: the band's primitive (cands[0]) unless another explains more than fit_margin
+  // more, or the band's fit fails and another's does not. A primitive without distances does
+  // not take part (and when it is the band's, its band decides).
+  int compare_fits(const Cluster& cluster, const std::vector<int>& cands,
+                   const FitContext& context, DetectedObject& object,
+                   std::vector<StageTiming>& timings) const {
+    const auto t0 = Clock::now();
+    const std::size_t n = cluster.points.size();
+    const std::size_t cap = static_cast<std::size_t>(std::max(config.selection.max_points, 1));
+    const std::size_t stride = (n + cap - 1) / cap;
+    Cluster sample;
+    sample.id = cluster.id;
+    const bool with_normals = cluster.normals.size() == n;
+    for (std::size_t i = 0; i < n; i += stride) {
+      sample.points.push_back(cluster.points[i]);
+      if (with_normals) sample.normals.push_back(cluster.normals[i]);
+      if (i < cluster.indices.size()) sample.indices.push_back(cluster.indices[i]);
+    }
+    int best = 0;
+    double best_explained = -1.0;
+    for (std::size_t c = 0; c < cands.size(); ++c) {
+      const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[c])];
+      const FitResult fit = primitive.fit(sample, context);
+      double explained = -1.0;
+      if (fit.status.ok()) {
+        const std::vector<double> d = primitive.surface_distances(fit.model, sample.points);
+        if (d.size() != sample.points.size()) {  // does not take part
+          if (c == 0) break;
+          continue;
+        }
+        const auto within = std::count_if(d.begin(), d.end(), [&](double v) {
+          return v <= config.selection.fit_tolerance;
+        });
+        explained = static_cast<double>(within) / static_cast<double>(d.size());
+      }
+      object.explained.emplace_back(primitive.type(), explained);
+      if (c == 0) {
+        best_explained = explained;
+      } else if (explained >= 0.0 &&
+                 (best_explained < 0.0 ||
+                  explained > best_explained + config.selection.fit_margin)) {
+        best = static_cast<int>(c);
+        best_explained = explained;
+      }
+    }
+    add_time(timings, "selection_compare", ms_since(t0));
+    return best;
+  }
+
   // Steps 5 and 6 of the pipeline for one cluster (Sec. IV).
   void detect_object(const Cluster& cluster, DetectedObject& object,
                      std::vector<StageTiming>& timings) const {
@@ -81,48 +134,21 @@ struct Detector::Impl {
 
     FitContext context;
     context.seed = config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
-    const bool compare = config.selection.method == SelectionOptions::Method::kCompare;
-    // Fit every candidate; with compare, score each by the share of the cluster its solid
-    // explains (docs/primitives.md). The band's choice is first and keeps ties.
-    int best = -1;                // index into `candidates`
-    double best_explained = -1.0;
-    std::vector<FitResult> fits;
+    int best = 0;  // index into `cands`; the band's primitive first
     const std::vector<int> cands = candidates(chosen);
-    for (std::size_t c = 0; c < cands.size(); ++c) {
-      const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[c])];
+    if (cands.size() > 1) best = compare_fits(cluster, cands, context, object, timings);
+
+    const Primitive* chosen_primitive = primitives[static_cast<std::size_t>(cands[best])].get();
+    t0 = Clock::now();
+    FitResult fit = chosen_primitive->fit(cluster, context);
+    add_time(timings, "fit_" + chosen_primitive->type(), ms_since(t0));
+    if (!fit.status.ok() && best != 0) {  // won on the subsample only: back to the band's
+      chosen_primitive = primitives[static_cast<std::size_t>(cands[0])].get();
       t0 = Clock::now();
-      fits.push_back(primitive.fit(cluster, context));
-      add_time(timings, "fit_" + primitive.type(), ms_since(t0));
-      const FitResult& fit = fits.back();
-      if (!compare) break;
-      double explained = -1.0;
-      if (fit.status.ok()) {
-        t0 = Clock::now();
-        const std::vector<double> d = primitive.surface_distances(fit.model, cluster.points);
-        add_time(timings, "selection", ms_since(t0));
-        if (d.size() != cluster.points.size()) {  // opts out of the comparison
-          if (c == 0) break;                       // the band's choice then stands
-          continue;
-        }
-        const auto within = std::count_if(d.begin(), d.end(), [&](double v) {
-          return v <= config.selection.fit_tolerance;
-        });
-        explained = static_cast<double>(within) / static_cast<double>(d.size());
-      }
-      object.explained.emplace_back(primitive.type(), explained);
-      if (c == 0) {
-        best = 0;
-        best_explained = explained;
-      } else if (explained >= 0.0 &&
-                 (best_explained < 0.0 ||
-                  explained > best_explained + config.selection.fit_margin)) {
-        best = static_cast<int>(c);
-        best_explained = explained;
-      }
+      fit = chosen_primitive->fit(cluster, context);
+      add_time(timings, "fit_" + chosen_primitive->type(), ms_since(t0));
     }
-    if (best < 0) best = 0;
-    const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[best])];
-    FitResult& fit = fits[static_cast<std::size_t>(best)];
+    const Primitive& primitive = *chosen_primitive;
     if (!fit.status.ok()) {
       object.no_primitive_reason = primitive.type() + " fit failed (" +
                                    to_string(fit.status.code) + "): " + fit.status.message;

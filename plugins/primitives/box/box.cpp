@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <Eigen/Eigenvalues>
@@ -136,29 +137,47 @@ class BoxPrimitive final : public Primitive {
   Band band() const override { return options_.band; }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
 
-  // The distance to the surface of the oriented bounding box (CGAL, obb_*): the box the paper's
-  // planes bound, back faces included.
+  // The distance to the surface of the box the fitted planes bound: its axes are the largest
+  // plane's normal, the next plane's normal made orthogonal to it (v1 when there is one plane)
+  // and their cross product; its extents are those of `points` along them. Not CGAL's oriented
+  // box (obb_*): on a 2.5D view of a box (an L of two faces) the smallest box is not unique and
+  // is often turned 10-20 degrees off the faces (measured on the mOSD box scenes).
   std::vector<double> surface_distances(const PrimitiveModel& model,
                                         const std::vector<Eigen::Vector3d>& points) const override {
-    auto values = [&](const char* name, std::size_t size) -> const std::vector<double>* {
+    auto vec3 = [&](const std::string& name, Eigen::Vector3d& v) {
       for (const NamedParam& p : model.params) {
-        if (p.name == name) return p.values.size() == size ? &p.values : nullptr;
+        if (p.name == name && p.values.size() == 3) {
+          v = Eigen::Vector3d(p.values[0], p.values[1], p.values[2]);
+          return v.allFinite() && v.norm() > 0.5;
+        }
       }
-      return nullptr;
+      return false;
     };
-    const std::vector<double>* c = values("obb_center", 3);
-    const std::vector<double>* ax = values("obb_axes", 9);
-    const std::vector<double>* ext = values("obb_extents", 3);
-    if (c == nullptr || ax == nullptr || ext == nullptr) return {};
-    const Eigen::Vector3d center((*c)[0], (*c)[1], (*c)[2]);
-    Eigen::Matrix3d axes;  // rows: the box's axes
-    for (int r = 0; r < 3; ++r)
-      for (int k = 0; k < 3; ++k) axes(r, k) = (*ax)[static_cast<std::size_t>(3 * r + k)];
-    const Eigen::Vector3d half = 0.5 * Eigen::Vector3d((*ext)[0], (*ext)[1], (*ext)[2]);
+    Eigen::Vector3d n0, n1;
+    if (points.empty() || !vec3("plane_0_normal", n0)) return {};
+    n0.normalize();
+    Eigen::Vector3d second;
+    if (vec3("plane_1_normal", second) || vec3("v1", second)) {
+      n1 = second - second.dot(n0) * n0;
+    }
+    if (!(n1.allFinite() && n1.norm() > 0.1)) n1 = n0.unitOrthogonal();
+    n1.normalize();
+    Eigen::Matrix3d axes;  // rows
+    axes.row(0) = n0;
+    axes.row(1) = n1;
+    axes.row(2) = n0.cross(n1);
+    Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
+    Eigen::Vector3d hi = -lo;
+    for (const Eigen::Vector3d& p : points) {
+      const Eigen::Vector3d q = axes * p;
+      lo = lo.cwiseMin(q);
+      hi = hi.cwiseMax(q);
+    }
+    const Eigen::Vector3d center = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
     std::vector<double> d;
     d.reserve(points.size());
     for (const Eigen::Vector3d& p : points) {
-      const Eigen::Vector3d out = (axes * (p - center)).cwiseAbs() - half;  // > 0: outside
+      const Eigen::Vector3d out = (axes * p - center).cwiseAbs() - half;  // > 0: outside
       d.push_back(out.maxCoeff() <= 0.0 ? -out.maxCoeff() : out.cwiseMax(0.0).norm());
     }
     return d;
