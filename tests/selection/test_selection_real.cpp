@@ -31,7 +31,7 @@ const fs::path kScenes = fs::path(PRIMGRASP_SHARED_DATA_DIR) / "scenes";
   const fs::path var = kScenes / (rel);                                           \
   if (!fs::exists(var)) GTEST_SKIP() << "shared data missing: " << var
 
-DeploymentConfig default_config(PluginRegistry& registry) {
+DeploymentConfig eval_config(PluginRegistry& registry) {
   const char* method = std::getenv("PRIMGRASP_SELECTION_METHOD");
   const std::string yaml =
       method != nullptr ? "selection: {method: " + std::string(method) + "}\n" : "{}\n";
@@ -40,7 +40,7 @@ DeploymentConfig default_config(PluginRegistry& registry) {
 
 Detection detect_default(const fs::path& file) {
   PluginRegistry registry;
-  const DeploymentConfig config = default_config(registry);
+  const DeploymentConfig config = eval_config(registry);
   return Detector(config, registry).detect(load_cloud(file.string()), file.string());
 }
 
@@ -149,7 +149,7 @@ MosdScore score_mosd(const std::vector<std::string>& names, const std::string& e
     const fs::path file = kScenes / "mosd" / name;
     const PointCloud cloud = load_cloud(file.string());
     PluginRegistry registry;
-    const DeploymentConfig config = default_config(registry);
+    const DeploymentConfig config = eval_config(registry);
     const Detection d = Detector(config, registry).detect(cloud, file.string());
     std::map<int, std::vector<int>> objects;
     for (std::size_t i = 0; i < cloud.size(); ++i) {

@@ -261,11 +261,33 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
                               std::to_string(kMinPoints));
     return result;
   }
-  const double ratio = static_cast<double>(inliers.size()) / static_cast<double>(n);
+  // The share of the cluster on the closed cylinder: the wall inliers plus the points on a cap
+  // (within the threshold of the plane through either end of the wall inliers, inside the
+  // radius). A short tin or bowl seen from above shows more lid than wall, so counting the wall
+  // alone rejected every such can (synthetic Ø90-160 x 40-80 mm: 25-37% wall inliers).
+  double t_lo = INFINITY, t_hi = -INFINITY;
+  for (int i : inliers) {
+    const double t = (pts[i] - c.point).dot(c.axis);
+    t_lo = std::min(t_lo, t);
+    t_hi = std::max(t_hi, t);
+  }
+  std::vector<char> on_wall(n, 0);
+  for (int i : inliers) on_wall[i] = 1;
+  std::size_t on_solid = inliers.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (on_wall[i]) continue;
+    const double t = (pts[i] - c.point).dot(c.axis);
+    const double thr = o.distance_threshold;
+    if ((std::abs(t - t_hi) <= thr || std::abs(t - t_lo) <= thr) &&
+        surface_distance(c, pts[i]) <= thr) {
+      ++on_solid;
+    }
+  }
+  const double ratio = static_cast<double>(on_solid) / static_cast<double>(n);
   if (ratio < o.min_inlier_ratio) {
     result.status = error(Status::Code::kNoModel,
-                          fmt("%.0f%% of the points are inliers, need %.0f%%", 100 * ratio,
-                              100 * o.min_inlier_ratio));
+                          fmt("%.0f%% of the points are on the cylinder (wall or cap), need %.0f%%",
+                              100 * ratio, 100 * o.min_inlier_ratio));
     return result;
   }
   const double arc = arc_coverage_deg(pts, inliers, c);
