@@ -29,6 +29,9 @@ struct DeploymentConfig {
   OutlierRemovalOptions outlier_removal;
   SmoothingOptions smoothing;
   SelectionOptions selection;
+  // Threads per frame for the per-cluster stages (filtering, selection, fit, grasps); 1 (the
+  // default) runs them in order on the caller's thread. Results do not depend on it.
+  int threads = 1;
   std::vector<std::string> primitives{"sphere", "cylinder", "box"};  // primitive plugins, by name
   std::string robot = "parallel_gripper";         // robot adapter plugin, by name
   // The gripper file that `robot` named (docs/robots.md), else empty. When set, `robot` holds

@@ -29,6 +29,9 @@ struct SupportPlaneOptions {
   Requirement requirement = Requirement::kOptional;  // `required`: no plane is an input error
   double distance_threshold = 0.01;  // m, RANSAC inlier distance
   int max_iterations = 1000;
+  // Hypotheses are scored on an even subsample of at most this many finite points (0: all);
+  // the least-squares refinement and the inliers use every point (docs/segmentation.md).
+  int ransac_points = 20000;
   int min_inliers = 2000;            // fewer inliers: no support plane
   double min_extent = 0.25;          // m, smallest side of the inliers' extent in the plane
   std::uint64_t seed = 42;
@@ -59,6 +62,9 @@ struct SmoothingOptions {
   bool enabled = true;
   double search_radius = 0.02;  // m
   int polynomial_order = 2;
+  // m; > 0: one local surface per voxel of this side, fitted on the voxels' centroids, and each
+  // point projected on its voxel's surface; 0: one surface per point on all points (PCL's MLS).
+  double support_spacing = 0.003;
 };
 
 // Primitive selection by surface variation (Sec. IV-A).

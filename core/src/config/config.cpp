@@ -104,6 +104,7 @@ void cross_check(const DeploymentConfig& c, const YAML::Node& root, const std::s
 
 void apply_core(const json& j, DeploymentConfig& c) {
   c.plugin_paths = j["plugin_paths"].get<std::vector<std::string>>();
+  c.threads = j["threads"].get<int>();
   const json& f = j["frame"];
   c.frame.mode = f["mode"] == "camera_to_base" ? FrameOptions::Mode::kCameraToBase
                                                : FrameOptions::Mode::kSupportPlane;
@@ -120,6 +121,7 @@ void apply_core(const json& j, DeploymentConfig& c) {
                                     : SupportPlaneOptions::Requirement::kOptional;
   c.support_plane.distance_threshold = sp["distance_threshold"].get<double>();
   c.support_plane.max_iterations = sp["max_iterations"].get<int>();
+  c.support_plane.ransac_points = sp["ransac_points"].get<int>();
   c.support_plane.min_inliers = sp["min_inliers"].get<int>();
   c.support_plane.min_extent = sp["min_extent"].get<double>();
   c.support_plane.seed = sp["seed"].get<std::uint64_t>();
@@ -137,6 +139,7 @@ void apply_core(const json& j, DeploymentConfig& c) {
   c.smoothing.enabled = sm["enabled"].get<bool>();
   c.smoothing.search_radius = sm["search_radius"].get<double>();
   c.smoothing.polynomial_order = sm["polynomial_order"].get<int>();
+  c.smoothing.support_spacing = sm["support_spacing"].get<double>();
   const json& se = j["selection"];
   c.selection.neighbors = se["neighbors"].get<int>();
   c.selection.flat_threshold = se["flat_threshold"].get<double>();

@@ -8,6 +8,7 @@
 #include "primgrasp/primitive.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
+#include "segmentation/parallel.h"
 #include "segmentation/segmentation.h"
 #include "selection/selection.h"
 
@@ -114,9 +115,13 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   detection.support_plane = std::move(scene.support_plane);
   detection.timing_ms = std::move(scene.timings);
 
-  detection.objects.reserve(scene.clusters.size());
-  for (const Cluster& cluster : scene.clusters) {
-    DetectedObject object;
+  // One item per cluster, on config.threads threads (default 1: in order on this thread);
+  // each object keeps its own stage times, summed in object order below.
+  detection.objects.resize(scene.clusters.size());
+  std::vector<std::vector<StageTiming>> object_timings(scene.clusters.size());
+  internal::parallel_for(scene.clusters.size(), impl_->config.threads, [&](std::size_t k) {
+    const Cluster& cluster = scene.clusters[k];
+    DetectedObject& object = detection.objects[k];
     object.id = cluster.id;
     object.indices = cluster.indices;
     object.num_points = cluster.points.size();
@@ -126,9 +131,11 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     if (impl_->primitives.empty()) {
       object.no_primitive_reason = "no primitive plugin configured";
     } else {
-      impl_->detect_object(cluster, object, detection.timing_ms);
+      impl_->detect_object(cluster, object, object_timings[k]);
     }
-    detection.objects.push_back(std::move(object));
+  });
+  for (const std::vector<StageTiming>& timings : object_timings) {
+    for (const StageTiming& t : timings) add_time(detection.timing_ms, t.stage, t.ms);
   }
   detection.total_ms = ms_since(t_start);
   return detection;

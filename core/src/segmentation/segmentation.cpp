@@ -8,6 +8,7 @@
 #include "filtering/filtering.h"
 #include "frame/frame.h"
 #include "primgrasp/error.h"
+#include "segmentation/parallel.h"
 #include "support_plane/support_plane.h"
 
 namespace primgrasp::internal {
@@ -67,7 +68,8 @@ SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig&
   s.timings.push_back({"clustering", ms_since(t0)});
 
   // Outlier removal and MLS run together per cluster; their times are split by a first pass
-  // with smoothing off (cheap) so that each stage reports its own cost.
+  // with smoothing off (cheap) so that each stage reports its own cost (with threads > 1: the
+  // sum over the threads).
   const Eigen::Matrix3d r = s.camera_to_base.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = s.camera_to_base.topRightCorner<3, 1>();
   const Eigen::Vector3d viewpoint = t;  // camera origin in the base frame
@@ -76,25 +78,32 @@ SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig&
   no_smoothing.enabled = false;
   OutlierRemovalOptions no_outliers = config.outlier_removal;
   no_outliers.enabled = false;
-  std::vector<Cluster> clusters;
-  for (const std::vector<int>& idx : raw) {
+  // One item per raw cluster, on config.threads threads; results kept in cluster order.
+  std::vector<Cluster> filtered(raw.size());
+  std::vector<double> item_outliers(raw.size(), 0.0), item_smoothing(raw.size(), 0.0);
+  parallel_for(raw.size(), config.threads, [&](std::size_t k) {
+    const std::vector<int>& idx = raw[k];
     std::vector<Eigen::Vector3d> pts;
     pts.reserve(idx.size());
     for (int i : idx) pts.push_back(r * cloud.points[i].cast<double>() + t);
-    t0 = Clock::now();
+    auto t1 = Clock::now();
     const FilteredCluster kept =
         filter_cluster(pts, idx, config.outlier_removal, no_smoothing, viewpoint);
-    ms_outliers += ms_since(t0);
-    t0 = Clock::now();
+    item_outliers[k] = ms_since(t1);
+    t1 = Clock::now();
     FilteredCluster f = filter_cluster(kept.points, kept.indices, no_outliers, config.smoothing,
                                        viewpoint);
-    ms_smoothing += ms_since(t0);
-    if (f.points.empty()) continue;
-    Cluster c;
-    c.points = std::move(f.points);
-    c.normals = std::move(f.normals);
-    c.indices = std::move(f.indices);
-    clusters.push_back(std::move(c));
+    item_smoothing[k] = ms_since(t1);
+    filtered[k].points = std::move(f.points);
+    filtered[k].normals = std::move(f.normals);
+    filtered[k].indices = std::move(f.indices);
+  });
+  std::vector<Cluster> clusters;
+  clusters.reserve(filtered.size());
+  for (std::size_t k = 0; k < filtered.size(); ++k) {
+    ms_outliers += item_outliers[k];
+    ms_smoothing += item_smoothing[k];
+    if (!filtered[k].points.empty()) clusters.push_back(std::move(filtered[k]));
   }
   s.timings.push_back({"outlier_removal", ms_outliers});
   s.timings.push_back({"smoothing", ms_smoothing});

@@ -3,45 +3,39 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <random>
 
 #include <Eigen/Eigenvalues>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
-#include <pcl/sample_consensus/sac_model_plane.h>
 
 namespace primgrasp::internal {
 namespace {
 
-// PCL seeds its sampler with a constant; this lets the config's seed choose the samples.
-class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
- public:
-  SeededPlaneModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, std::uint64_t seed)
-      : pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, false) {
-    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
-  }
+struct PlaneScratch {
+  std::vector<int> finite;   // input indices of the finite points
+  std::vector<int> sample;   // input indices RANSAC scores its hypotheses on
+  std::vector<int> inliers;  // input indices
 };
 
-PlaneExtent in_plane_extent(const pcl::PointCloud<pcl::PointXYZ>& pts, const pcl::Indices& idx,
+PlaneExtent in_plane_extent(const PointCloud& cloud, const std::vector<int>& idx,
                             const Eigen::Vector3d& normal) {
   PlaneExtent e;
   if (idx.size() < 3) return e;
   // Principal axes of the inliers projected on the plane.
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int i : idx) mean += pts[i].getVector3fMap().cast<double>();
+  for (int i : idx) mean += cloud.points[i].cast<double>();
   mean /= static_cast<double>(idx.size());
   Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
   for (int i : idx) {
-    Eigen::Vector3d d = pts[i].getVector3fMap().cast<double>() - mean;
+    Eigen::Vector3d d = cloud.points[i].cast<double>() - mean;
     d -= d.dot(normal) * normal;
-    cov += d * d.transpose();
+    cov.noalias() += d * d.transpose();
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   const Eigen::Vector3d a = es.eigenvectors().col(2);  // largest
   const Eigen::Vector3d b = normal.cross(a).normalized();
   double amin = std::numeric_limits<double>::max(), amax = -amin, bmin = amin, bmax = -amin;
   for (int i : idx) {
-    const Eigen::Vector3d d = pts[i].getVector3fMap().cast<double>() - mean;
+    const Eigen::Vector3d d = cloud.points[i].cast<double>() - mean;
     amin = std::min(amin, d.dot(a));
     amax = std::max(amax, d.dot(a));
     bmin = std::min(bmin, d.dot(b));
@@ -52,43 +46,121 @@ PlaneExtent in_plane_extent(const pcl::PointCloud<pcl::PointXYZ>& pts, const pcl
   return e;
 }
 
+// Points of `from` within `threshold` of the plane n . p + d = 0, into `out`.
+void select_within(const PointCloud& cloud, const std::vector<int>& from,
+                   const Eigen::Vector4f& plane, float threshold, std::vector<int>& out) {
+  out.clear();
+  for (int i : from) {
+    const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
+    if (std::abs(plane.head<3>().dot(p) + plane[3]) < threshold) out.push_back(i);
+  }
+}
+
+std::size_t count_within(const PointCloud& cloud, const std::vector<int>& from,
+                         const Eigen::Vector4f& plane, float threshold) {
+  std::size_t n = 0;
+  for (int i : from) {
+    const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
+    n += std::abs(plane.head<3>().dot(p) + plane[3]) < threshold ? 1 : 0;
+  }
+  return n;
+}
+
+// Least-squares plane of the points (the PCA of pcl::SampleConsensusModelPlane's
+// optimizeModelCoefficients): through their centroid, normal along the smallest eigenvector.
+bool fit_plane(const PointCloud& cloud, const std::vector<int>& idx, Eigen::Vector3d& n,
+               double& d) {
+  if (idx.size() < 3) return false;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (int i : idx) mean += cloud.points[static_cast<std::size_t>(i)].cast<double>();
+  mean /= static_cast<double>(idx.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : idx) {
+    const Eigen::Vector3d e = cloud.points[static_cast<std::size_t>(i)].cast<double>() - mean;
+    cov.noalias() += e * e.transpose();
+  }
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+  n = es.eigenvectors().col(0);
+  d = -n.dot(mean);
+  return n.allFinite() && std::isfinite(d);
+}
+
 }  // namespace
 
 SupportPlaneResult find_support_plane(const PointCloud& cloud,
                                       const SupportPlaneOptions& options) {
   SupportPlaneResult r;
-  auto pts = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  std::vector<int> to_input;
-  pts->reserve(cloud.size());
-  to_input.reserve(cloud.size());
+  thread_local PlaneScratch s;
+  s.finite.clear();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    const Eigen::Vector3f& p = cloud.points[i];
-    if (!p.allFinite()) continue;
-    pts->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
-    to_input.push_back(static_cast<int>(i));
+    if (cloud.points[i].allFinite()) s.finite.push_back(static_cast<int>(i));
   }
-  if (pts->size() < 3) {
+  if (s.finite.size() < 3) {
     r.reason = "fewer than 3 finite points";
     return r;
   }
-  auto model = std::make_shared<SeededPlaneModel>(pts, options.seed);
-  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.distance_threshold);
-  ransac.setMaxIterations(options.max_iterations);
-  if (!ransac.computeModel()) {
+  // Hypotheses are scored on an even subsample of at most ransac_points points (the inlier
+  // fraction of the dominant plane is estimated to about 1/sqrt(ransac_points)); the refinement
+  // below uses every point.
+  const std::vector<int>* scored = &s.finite;
+  if (options.ransac_points > 0 &&
+      s.finite.size() > static_cast<std::size_t>(options.ransac_points)) {
+    const std::size_t stride =
+        (s.finite.size() + options.ransac_points - 1) / static_cast<std::size_t>(options.ransac_points);
+    s.sample.clear();
+    for (std::size_t k = 0; k < s.finite.size(); k += stride) s.sample.push_back(s.finite[k]);
+    scored = &s.sample;
+  }
+  const std::vector<int>& pts = *scored;
+  const float threshold = static_cast<float>(options.distance_threshold);
+
+  // RANSAC (Fischler & Bolles) with PCL's adaptive stopping: after the best hypothesis with
+  // inlier fraction w, k = log(1 - 0.99) / log(1 - w^3) iterations suffice; at most
+  // max_iterations, and at most 100 * max_iterations degenerate samples skipped.
+  std::mt19937 rng(static_cast<unsigned>(options.seed ^ (options.seed >> 32)));
+  std::uniform_int_distribution<std::size_t> pick(0, pts.size() - 1);
+  Eigen::Vector4f best = Eigen::Vector4f::Zero();
+  std::size_t best_count = 0;
+  double needed = static_cast<double>(options.max_iterations);
+  int iterations = 0, skipped = 0;
+  const double log_miss = std::log(1.0 - 0.99);
+  while (iterations < needed && iterations < options.max_iterations &&
+         skipped < 100 * options.max_iterations) {
+    const std::size_t a = pick(rng), b = pick(rng), c = pick(rng);
+    const Eigen::Vector3f p0 = cloud.points[pts[a]], p1 = cloud.points[pts[b]],
+                          p2 = cloud.points[pts[c]];
+    Eigen::Vector3f n = (p1 - p0).cross(p2 - p0);
+    const float len = n.norm();
+    if (a == b || b == c || a == c || !(len > 1e-12f)) {
+      ++skipped;
+      continue;
+    }
+    n /= len;
+    const Eigen::Vector4f plane(n.x(), n.y(), n.z(), -n.dot(p0));
+    const std::size_t count = count_within(cloud, pts, plane, threshold);
+    ++iterations;
+    if (count > best_count) {
+      best_count = count;
+      best = plane;
+      const double w = static_cast<double>(count) / static_cast<double>(pts.size());
+      const double p_no_outlier = std::clamp(1.0 - w * w * w, 1e-12, 1.0 - 1e-12);
+      needed = log_miss / std::log(p_no_outlier);
+    }
+  }
+  if (best_count < 3) {
     r.reason = "RANSAC found no plane";
     return r;
   }
-  pcl::Indices inliers;
-  ransac.getInliers(inliers);
-  Eigen::VectorXf coeffs;
-  ransac.getModelCoefficients(coeffs);
-  // Least-squares refinement on the inliers (PCA of the inliers), then the inliers again.
-  Eigen::VectorXf refined;
-  model->optimizeModelCoefficients(inliers, coeffs, refined);
-  model->selectWithinDistance(refined, options.distance_threshold, inliers);
-
-  Eigen::Vector3d n = refined.head<3>().cast<double>();
-  double d = refined[3];
+  // Least-squares refinement on all inliers (PCA), then the inliers again with the refined plane.
+  select_within(cloud, s.finite, best, threshold, s.inliers);
+  Eigen::Vector3d n;
+  double d = 0.0;
+  if (!fit_plane(cloud, s.inliers, n, d)) {
+    r.reason = "degenerate plane fit";
+    return r;
+  }
+  select_within(cloud, s.finite, Eigen::Vector4f(n.x(), n.y(), n.z(), d).cast<float>(), threshold,
+                s.inliers);
   const double norm = n.norm();
   if (!(norm > 0.0) || !std::isfinite(d)) {
     r.reason = "degenerate plane fit";
@@ -100,10 +172,10 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud,
     n = -n;
     d = -d;
   }
-  r.candidate_inliers = inliers.size();
-  r.extent = in_plane_extent(*pts, inliers, n);
-  if (static_cast<int>(inliers.size()) < options.min_inliers) {
-    r.reason = "largest plane has " + std::to_string(inliers.size()) + " inliers, fewer than " +
+  r.candidate_inliers = s.inliers.size();
+  r.extent = in_plane_extent(cloud, s.inliers, n);
+  if (static_cast<int>(s.inliers.size()) < options.min_inliers) {
+    r.reason = "largest plane has " + std::to_string(s.inliers.size()) + " inliers, fewer than " +
                std::to_string(options.min_inliers);
     return r;
   }
@@ -115,9 +187,7 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud,
   r.plane.found = true;
   r.plane.normal = n;
   r.plane.offset = d;
-  r.plane.inliers.reserve(inliers.size());
-  for (int i : inliers) r.plane.inliers.push_back(to_input[i]);
-  std::sort(r.plane.inliers.begin(), r.plane.inliers.end());
+  r.plane.inliers.assign(s.inliers.begin(), s.inliers.end());  // ascending: finite is
   return r;
 }
 
