@@ -75,7 +75,8 @@ std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
   // instead of one kd-tree radius search per point: cells of side tolerance / sqrt(3) hold
   // points that are all linked, so a component is a union of cells; two cells up to two apart
   // are joined as soon as one pair of their points is linked.
-  thread_local ClusterScratch s;
+  thread_local ClusterScratch scratch;
+  ClusterScratch& s = scratch;  // one TLS lookup, not one per access
   const std::size_t n = candidates.size();
   s.xyz.resize(3 * n);
   for (std::size_t k = 0; k < n; ++k) {

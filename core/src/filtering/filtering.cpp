@@ -78,11 +78,13 @@ bool fit_local_surface(const Eigen::Vector3d& query, const std::vector<int>& nn,
           support.point(static_cast<std::size_t>(j)).cast<double>() - s.origin;
       const double w = std::exp(-d.squaredNorm() * inv_r2);
       const double u = d.dot(s.u_axis), v = d.dot(s.v_axis), f = d.dot(s.normal);
-      const Eigen::Matrix<double, 6, 1> basis(1.0, v, v * v, u, u * v, u * u);
-      normal_matrix.selfadjointView<Eigen::Lower>().rankUpdate(basis, w);
-      rhs.noalias() += (w * f) * basis;
+      Eigen::Matrix<double, 6, 1> basis;
+      basis << 1.0, v, v * v, u, u * v, u * u;
+      const Eigen::Matrix<double, 6, 1> weighted = w * basis;
+      normal_matrix.noalias() += weighted * basis.transpose();  // fixed size: inlined
+      rhs.noalias() += f * weighted;
     }
-    s.c = normal_matrix.selfadjointView<Eigen::Lower>().llt().solve(rhs);
+    s.c = normal_matrix.llt().solve(rhs);
     if (!std::isfinite(s.c[0])) s.c.resize(0);  // PCL: the plane projection
     return true;
   }
@@ -161,7 +163,8 @@ FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
                                const SmoothingOptions& smoothing,
                                const Eigen::Vector3d& viewpoint) {
   FilteredCluster out;
-  thread_local FilterScratch s;
+  thread_local FilterScratch scratch;
+  FilterScratch& s = scratch;  // one TLS lookup, not one per access
   const std::size_t n = points.size();
   s.xyz.resize(3 * n);
   for (std::size_t i = 0; i < n; ++i) {

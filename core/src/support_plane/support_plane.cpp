@@ -90,7 +90,8 @@ bool fit_plane(const PointCloud& cloud, const std::vector<int>& idx, Eigen::Vect
 SupportPlaneResult find_support_plane(const PointCloud& cloud,
                                       const SupportPlaneOptions& options) {
   SupportPlaneResult r;
-  thread_local PlaneScratch s;
+  thread_local PlaneScratch scratch;
+  PlaneScratch& s = scratch;  // one TLS lookup, not one per access
   s.finite.clear();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (cloud.points[i].allFinite()) s.finite.push_back(static_cast<int>(i));
