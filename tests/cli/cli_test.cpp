@@ -274,7 +274,7 @@ TEST_F(CliTest, PluginWithWrongAbiOrNoEntryPointIsRefused) {
                     out.string() + "'");
   expect_failure(r, 4, "pg_robot_bad_abi.so", out);
   EXPECT_NE(r.err.find("999"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("expects 1"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expects 2"), std::string::npos) << r.err;
   const fs::path entry = write("in_entry.yaml", std::string("plugin_paths: ['") + PG_BAD_PLUGIN_DIR +
                                                     "']\nrobot: no_entry\n");
   const RunResult e = run("detect '" + in.string() + "' --config '" + entry.string() + "' --output '" +

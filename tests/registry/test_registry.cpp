@@ -180,10 +180,10 @@ TEST_F(Registry, ListIsFirstWinsAndReportsEveryBadFile) {
 TEST_F(Registry, BadFilesAreRefusedWithOneClearMessage) {
   struct Case {
     const char* file;
-    const char* message;
+    std::string message;
   };
   const Case cases[] = {
-      {"pg_robot_bad_abi.so", "plugin ABI version 999, this primgrasp expects 1"},
+      {"pg_robot_bad_abi.so", "plugin ABI version 999, this primgrasp expects " + std::to_string(kPluginAbiVersion)},
       {"pg_robot_no_entry.so",
        "does not export primgrasp_plugin_descriptor: not a primgrasp plugin"},
       {"pg_primitive_wrong_kind.so", "is a robot plugin, expected a primitive plugin"},
@@ -208,7 +208,7 @@ TEST_F(Registry, FindRefusesABadFirstMatch) {
   PluginRegistry registry;
   registry.add_search_path(kBad);
   EXPECT_THAT(error_of([&] { registry.find(PluginKind::kRobotAdapter, "bad_abi"); }),
-              HasSubstr("plugin ABI version 999, this primgrasp expects 1"));
+              HasSubstr("plugin ABI version 999, this primgrasp expects " + std::to_string(kPluginAbiVersion)));
   EXPECT_THAT(error_of([&] { registry.create_primitive("wrong_kind", {}); }),
               HasSubstr("is a robot plugin, expected a primitive plugin"));
 }
@@ -273,7 +273,7 @@ TEST_F(Registry, AddStaticRunsTheSameChecks) {
 
   PluginDescriptor d = good;
   d.abi_version = 999;
-  EXPECT_THAT(refuse(d), HasSubstr("plugin ABI version 999, this primgrasp expects 1"));
+  EXPECT_THAT(refuse(d), HasSubstr("plugin ABI version 999, this primgrasp expects " + std::to_string(kPluginAbiVersion)));
   d = good;
   d.make_robot_adapter = nullptr;
   EXPECT_THAT(refuse(d), HasSubstr("null make_robot_adapter factory"));
