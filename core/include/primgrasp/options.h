@@ -84,7 +84,7 @@ struct SelectionOptions {
   enum class Method { kPaper, kCompare };
   Method method = Method::kCompare;
   double fit_tolerance = 0.005;   // m, a point within this of a model's surface is explained
-  double fit_margin = 0.1;        // fraction of the cluster an alternative must win by
+  double fit_margin = 0.05;       // fraction of the cluster an alternative must win by
 };
 
 }  // namespace primgrasp
