@@ -39,7 +39,7 @@ test: deps build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
 
 # The full benchmarks (docs/eval.md): reruns everything and rewrites docs/results.md.
-EVAL_RUNS ?= 3
+EVAL_RUNS ?= 10
 eval: deps build
 	$(BUILD_DIR)/bin/primgrasp eval report --runs $(EVAL_RUNS) --output docs
 # Issue 7's benchmarks (tests/bench, docs/performance.md): the callgrind profile of one detection

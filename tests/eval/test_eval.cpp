@@ -130,10 +130,9 @@ void small_run_meets_targets(const std::vector<double>& yaws) {
 // Yaw offsets 0 and 90 deg (faces square to the sensor).
 TEST(EvalClassify, SmallCatalogueRunMeetsTargets) { small_run_meets_targets({0, 90}); }
 
-// Yaw 45 deg: on this branch the cereal box seen on its edge gets Delta 0.35-0.40 (the cylinder
-// band, Table I), so this known gap of the selection stage fails; docs/results.md gives the
-// full figures. Enable once the selection stage handles diagonal boxes.
-TEST(EvalClassify, DISABLED_SmallCatalogueRunDiagonalYawMeetsTargets) { small_run_meets_targets({45}); }
+// Yaw 45 deg: the cereal box seen on its edge gets Delta 0.35-0.40 (the cylinder band of Table
+// I); selection.method compare (docs/primitives.md) gives it box because its cylinder fit fails.
+TEST(EvalClassify, SmallCatalogueRunDiagonalYawMeetsTargets) { small_run_meets_targets({45}); }
 
 TEST(EvalClassify, UnknownObjectIsAConfigError) {
   pe::CatalogueRunOptions o;
