@@ -340,9 +340,12 @@ int run_eval_report(const EvalArgs& args) {
   // Where the classification misses: per object below 90 %, the wrong classes and their Delta.
   md << "## Where the targets are missed, and why\n\n"
      << "Every threshold is the config default (Table I bands: sphere [0, 0.10], cylinder (0.10, 0.40], "
-        "box (0.40, 1]); nothing was tuned on these clouds. A view is misclassified when the selection "
-        "stage's Delta (Eq. 5) of the object's cluster falls in another primitive's band, or when the "
-        "selected primitive's fit fails (none). Objects below 90 %, with the Delta of their wrong views:\n\n"
+        "box (0.40, 1]; selection.method and its fit_tolerance and fit_margin as in docs/config.md); "
+        "nothing was tuned on these clouds. A view is misclassified when the selection stage picks "
+        "another primitive: with `paper`, Delta (Eq. 5) falls in another band; with `compare` (the "
+        "default), Delta's band is kept because no neighbouring primitive explains clearly more of "
+        "the cluster, or a neighbour explains more (primitives.md); none = no fit succeeded. Objects "
+        "below 90 %, with the Delta of their wrong views:\n\n"
      << "| object | wrong views | detected as | Delta of the wrong views (min - max) |\n|---|---|---|---|\n";
   int listed = 0;
   for (const ClassRow& r : class_table(run.views)) {

@@ -122,7 +122,7 @@ std::string confusion_svg(const std::vector<std::vector<int>>& m) {
   const int w = left + cell * static_cast<int>(cols.size()) + 20, h = top + cell * static_cast<int>(rows.size()) + 40;
   s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << w << "\" height=\"" << h
     << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
-  s << "<text x=\"" << left << "\" y=\"20\" font-size=\"14\">classification: expected (rows) vs detected (columns)</text>\n";
+  s << "<text x=\"10\" y=\"20\" font-size=\"14\">classification: expected (rows) vs detected (columns)</text>\n";
   for (std::size_t c = 0; c < cols.size(); ++c) {
     s << "<text x=\"" << left + cell * c + cell / 2 << "\" y=\"" << top - 10
       << "\" font-size=\"12\" text-anchor=\"middle\">" << cols[c] << "</text>\n";
