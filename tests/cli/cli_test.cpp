@@ -16,23 +16,15 @@
 #include <valijson/schema_parser.hpp>
 #include <valijson/validator.hpp>
 
+#include "cli_runner.h"
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 
 namespace {
 
-struct RunResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using primgrasp::cli_support::RunResult;
+using primgrasp::cli_support::slurp;
 
 class CliTest : public ::testing::Test {
  protected:
@@ -45,15 +37,7 @@ class CliTest : public ::testing::Test {
 
   // Runs the CLI with `args` (shell words), capturing stdout and stderr.
   RunResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + PRIMGRASP_CLI + "' " + args + " >'" +
-                            out.string() + "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    RunResult r;
-    r.code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(out);
-    r.err = slurp(err);
-    return r;
+    return primgrasp::cli_support::run_cli(PRIMGRASP_CLI, dir_, args);
   }
 
   fs::path write(const std::string& name, const std::string& content) const {

@@ -11,6 +11,7 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "cli_runner.h"
 #include "intent_fixtures.h"
 #include "primgrasp/output.h"
 
@@ -21,18 +22,8 @@ namespace fs = std::filesystem;
 using namespace intent_test;
 using nlohmann::json;
 
-struct RunResult {
-  int code = -1;
-  std::string out;
-  std::string err;
-};
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cli_support::RunResult;
+using cli_support::slurp;
 
 class IntentCli : public ::testing::Test {
  protected:
@@ -49,11 +40,7 @@ class IntentCli : public ::testing::Test {
     return p;
   }
   RunResult run(const std::string& args) const {
-    const fs::path out = dir_ / "stdout.txt", err = dir_ / "stderr.txt";
-    const std::string cmd = std::string("'") + PRIMGRASP_CLI + "' " + args + " >'" + out.string() +
-                            "' 2>'" + err.string() + "' </dev/null";
-    const int status = std::system(cmd.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+    return cli_support::run_cli(PRIMGRASP_CLI, dir_, args);
   }
   // A straight approach from above and behind to object 0's grasp 1 at (0.2, 0.05, 0.1), yaw
   // turning from 0 to 90 degrees: CSV with a header.

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/config_checks.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
 
@@ -64,14 +65,11 @@ class DistanceOrientation final : public IntentScorer {
 
 [[noreturn]] void bad(const std::string& key, const std::string& expected,
                       const nlohmann::json& got) {
-  throw ConfigError("`distance_orientation." + key + "`: expected " + expected + ", got " +
-                    got.dump());
+  plugin_support::config_error("distance_orientation", key, expected, got);
 }
 
 double number(const nlohmann::json& c, const char* key) {
-  const nlohmann::json& v = c.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(key, "a finite number", v);
-  return v.get<double>();
+  return plugin_support::finite_number(c, "distance_orientation", key);
 }
 
 }  // namespace

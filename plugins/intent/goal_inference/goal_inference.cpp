@@ -13,6 +13,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/config_checks.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
 
@@ -88,13 +89,11 @@ class GoalInference final : public IntentScorer {
 
 [[noreturn]] void bad(const std::string& key, const std::string& expected,
                       const nlohmann::json& got) {
-  throw ConfigError("`goal_inference." + key + "`: expected " + expected + ", got " + got.dump());
+  plugin_support::config_error("goal_inference", key, expected, got);
 }
 
 double number(const nlohmann::json& c, const char* key) {
-  const nlohmann::json& v = c.at(key);
-  if (!v.is_number() || !std::isfinite(v.get<double>())) bad(key, "a finite number", v);
-  return v.get<double>();
+  return plugin_support::finite_number(c, "goal_inference", key);
 }
 
 }  // namespace
