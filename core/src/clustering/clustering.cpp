@@ -5,7 +5,7 @@
 #include <cmath>
 #include <tuple>
 
-#include "clustering/point_grid.h"
+#include "primgrasp/point_grid.h"
 
 namespace primgrasp::internal {
 

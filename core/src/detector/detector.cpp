@@ -61,37 +61,31 @@ struct Detector::Impl {
     return out;
   }
 
-  // selection.method compare (docs/primitives.md): fit each candidate on an even subsample of
-  // at most selection.max_points points (bounds the cost; the chosen one is refitted on the whole
-  // cluster), score it by the fraction of the subsample within fit_tolerance of its solid
+  // selection.method compare (docs/primitives.md): fit each candidate on the whole cluster
+  // (each plugin bounds its own cost: the in-tree fits run RANSAC and the refinement on a fixed
+  // point budget), score it by the fraction of the cluster within fit_tolerance of its solid
   // (Primitive::surface_distances; -1 when the fit fails) and return the index into `cands` of
   // the winner: the band's primitive (cands[0]) unless another explains more than fit_margin
-  // more, or the band's fit fails and another's does not. A primitive without distances does
-  // not take part (and when it is the band's, its band decides).
+  // more, or the band's fit fails and another's does not. The fits are kept in `fits` (one per
+  // candidate), so the winner is not fitted twice. A primitive without distances does not take
+  // part (and when it is the band's, its band decides).
   int compare_fits(const Cluster& cluster, const std::vector<int>& cands,
                    const FitContext& context, DetectedObject& object,
-                   std::vector<StageTiming>& timings) const {
-    const auto t0 = Clock::now();
-    const std::size_t n = cluster.points.size();
-    const std::size_t cap = static_cast<std::size_t>(std::max(config.selection.max_points, 1));
-    const std::size_t stride = (n + cap - 1) / cap;
-    Cluster sample;
-    sample.id = cluster.id;
-    const bool with_normals = cluster.normals.size() == n;
-    for (std::size_t i = 0; i < n; i += stride) {
-      sample.points.push_back(cluster.points[i]);
-      if (with_normals) sample.normals.push_back(cluster.normals[i]);
-      if (i < cluster.indices.size()) sample.indices.push_back(cluster.indices[i]);
-    }
+                   std::vector<FitResult>& fits, std::vector<StageTiming>& timings) const {
+    fits.assign(cands.size(), FitResult{});
     int best = 0;
     double best_explained = -1.0;
     for (std::size_t c = 0; c < cands.size(); ++c) {
       const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[c])];
-      const FitResult fit = primitive.fit(sample, context);
+      auto t0 = Clock::now();
+      fits[c] = primitive.fit(cluster, context);
+      add_time(timings, "fit_" + primitive.type(), ms_since(t0));
+      t0 = Clock::now();
       double explained = -1.0;
-      if (fit.status.ok()) {
-        const std::vector<double> d = primitive.surface_distances(fit.model, sample.points);
-        if (d.size() != sample.points.size()) {  // does not take part
+      if (fits[c].status.ok()) {
+        const std::vector<double> d = primitive.surface_distances(fits[c].model, cluster.points);
+        if (d.size() != cluster.points.size()) {  // does not take part
+          add_time(timings, "selection_compare", ms_since(t0));
           if (c == 0) break;
           continue;
         }
@@ -101,6 +95,7 @@ struct Detector::Impl {
         explained = static_cast<double>(within) / static_cast<double>(d.size());
       }
       object.explained.emplace_back(primitive.type(), explained);
+      add_time(timings, "selection_compare", ms_since(t0));
       if (c == 0) {
         best_explained = explained;
       } else if (explained >= 0.0 &&
@@ -110,7 +105,6 @@ struct Detector::Impl {
         best_explained = explained;
       }
     }
-    add_time(timings, "selection_compare", ms_since(t0));
     return best;
   }
 
@@ -137,14 +131,14 @@ struct Detector::Impl {
     context.seed = config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
     int best = 0;  // index into `cands`; the band's primitive first
     const std::vector<int> cands = candidates(chosen);
-    if (cands.size() > 1) best = compare_fits(cluster, cands, context, object, timings);
-
-    const Primitive* chosen_primitive = primitives[static_cast<std::size_t>(cands[best])].get();
-    t0 = Clock::now();
-    FitResult fit = chosen_primitive->fit(cluster, context);
-    add_time(timings, "fit_" + chosen_primitive->type(), ms_since(t0));
-    if (!fit.status.ok() && best != 0) {  // won on the subsample only: back to the band's
-      chosen_primitive = primitives[static_cast<std::size_t>(cands[0])].get();
+    const Primitive* chosen_primitive = primitives[static_cast<std::size_t>(cands[0])].get();
+    FitResult fit;
+    if (cands.size() > 1) {
+      std::vector<FitResult> fits;
+      best = compare_fits(cluster, cands, context, object, fits, timings);
+      chosen_primitive = primitives[static_cast<std::size_t>(cands[best])].get();
+      fit = std::move(fits[static_cast<std::size_t>(best)]);
+    } else {
       t0 = Clock::now();
       fit = chosen_primitive->fit(cluster, context);
       add_time(timings, "fit_" + chosen_primitive->type(), ms_since(t0));

@@ -5,7 +5,7 @@
 
 #include <Eigen/Eigenvalues>
 
-#include "clustering/point_grid.h"
+#include "primgrasp/point_grid.h"
 
 namespace primgrasp::internal {
 namespace {

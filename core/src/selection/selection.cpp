@@ -10,6 +10,7 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include "primgrasp/point_grid.h"
 #include "primgrasp/error.h"
 
 namespace primgrasp::internal {
@@ -111,12 +112,6 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
                                "reduced to " + std::to_string(n) + " points, need at least 3");
     return out;
   }
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->resize(n);
-  for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = points[i].cast<float>();
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(cloud);
-
   // Scale-invariant neighbourhood (docs/primitives.md): a radius proportional to the cluster's
   // middle principal standard deviation (~0.58 r on a sphere's visible half, ~0.7 r across a
   // cylinder), so the same shape at any size gets the same sigma. Too few points in the radius
@@ -139,29 +134,79 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
   out.radius = radius;
   long total_found = 0;
 
+  // The neighbours within the radius from a uniform grid of cells of that side (exactly the
+  // answers of a k-d tree's radius search, in another order, without its sorting); a k-d tree
+  // only for the N nearest, when a point has fewer than N within the radius or no radius is used.
+  std::vector<float> xyz(3 * static_cast<std::size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * static_cast<std::size_t>(i)) =
+        points[i].cast<float>();
+  }
+  PointGrid grid;
+  if (radius > 0.0) grid.build(xyz.data(), static_cast<std::size_t>(n), 3, radius);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  auto nearest = [&](int i, std::vector<int>& idx, std::vector<float>& d2) {
+    if (!cloud) {
+      cloud.reset(new pcl::PointCloud<pcl::PointXYZ>);
+      cloud->resize(n);
+      for (int j = 0; j < n; ++j) (*cloud)[j].getVector3fMap() = points[j].cast<float>();
+      tree.setInputCloud(cloud);
+    }
+    return tree.nearestKSearch(i, k, idx, d2);
+  };
+
   // N neighbours including the query point itself (the search returns it at distance 0).
-  std::vector<int> idx(k);
-  std::vector<float> d2(k);
+  std::vector<int> idx;
+  std::vector<float> d2;
+  std::vector<Eigen::Vector3d> local;
+  idx.reserve(static_cast<std::size_t>(n));
+  d2.reserve(static_cast<std::size_t>(n));
   out.sigma.assign(n, 0.0);
   for (int i = 0; i < n; ++i) {
-    int found = radius > 0.0 ? tree.radiusSearch(i, radius, idx, d2) : 0;
-    if (found < k) found = tree.nearestKSearch(i, k, idx, d2);
+    idx.clear();
+    d2.clear();
+    if (radius > 0.0) {
+      grid.for_each_within(grid.point(static_cast<std::size_t>(i)), radius, [&](int j, float dd) {
+        idx.push_back(j);
+        d2.push_back(dd);
+        return true;
+      });
+    }
+    int found = static_cast<int>(idx.size());
+    if (found < k) found = nearest(i, idx, d2);
     total_found += found;
     if (found < 3) continue;  // cannot happen with n >= 3; sigma stays 0
+    // In coordinates relative to the query point (q_j = p_j - p_i): the same centroid and
+    // covariance, two passes over a contiguous buffer.
+    local.resize(static_cast<std::size_t>(found));
     Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // Eq. (1)
-    for (int j = 0; j < found; ++j) centroid += points[idx[j]];
+    double h2 = 0.0;
+    for (int j = 0; j < found; ++j) {
+      const Eigen::Vector3d q = points[idx[j]] - points[i];
+      local[static_cast<std::size_t>(j)] = q;
+      centroid += q;
+      h2 = std::max(h2, q.squaredNorm());
+    }
     centroid /= found;
     // Eq. (2) with the Gaussian weights of Pauly et al. [24]: xi = exp(-d^2 / h^2), h = the
     // distance to the farthest of the N neighbours (about the radius when one is used).
-    double h2 = 0.0;
-    for (int j = 0; j < found; ++j) h2 = std::max(h2, (points[idx[j]] - points[i]).squaredNorm());
-    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    const double inv_h2 = h2 > 0.0 ? 1.0 / h2 : 0.0;
+    double cxx = 0, cxy = 0, cxz = 0, cyy = 0, cyz = 0, czz = 0;
     for (int j = 0; j < found; ++j) {
-      const Eigen::Vector3d q = points[idx[j]] - centroid;
-      const double dd = (points[idx[j]] - points[i]).squaredNorm();
-      const double xi = h2 > 0.0 ? std::exp(-dd / h2) : 1.0;
-      cov.noalias() += xi * q * q.transpose();
+      const Eigen::Vector3d& q = local[static_cast<std::size_t>(j)];
+      const double xi = std::exp(-q.squaredNorm() * inv_h2);
+      const Eigen::Vector3d r = q - centroid;
+      const Eigen::Vector3d w = xi * r;
+      cxx += w.x() * r.x();
+      cxy += w.x() * r.y();
+      cxz += w.x() * r.z();
+      cyy += w.y() * r.y();
+      cyz += w.y() * r.z();
+      czz += w.z() * r.z();
     }
+    Eigen::Matrix3d cov;
+    cov << cxx, cxy, cxz, cxy, cyy, cyz, cxz, cyz, czz;
     cov /= found;
     // Eq. (3)-(4): eigenvalues ascending, sigma = l0 / (l0 + l1 + l2).
     const Eigen::Vector3d l =

@@ -9,6 +9,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "box_internal.h"
+#include "common/point_budget.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
 
@@ -34,6 +35,8 @@ constexpr const char* kSchema = R"json({
         "distance_threshold": {"description": "RANSAC inlier distance, m", "type": "number",
                                "exclusiveMinimum": 0, "default": 0.005},
         "max_iterations": {"type": "integer", "minimum": 1, "default": 1000},
+        "max_points": {"description": "point budget: RANSAC draws and scores planes on an even subsample of at most this many points of the cluster; the least squares, the inliers and the oriented box's rotation search use every point or the same subsample (0: all points)",
+                       "type": "integer", "minimum": 0, "default": 2000},
         "min_points": {"description": "a plane needs at least this many inliers",
                        "type": "integer", "minimum": 3, "default": 30},
         "min_fraction": {"description": "... and at least this fraction of the cluster",
@@ -103,14 +106,17 @@ box::BoxOptions parse_options(const nlohmann::json& config) {
   if (!plane.is_object()) bad("plane", "an object", plane);
   for (const auto& item : plane.items()) {
     if (item.key() != "distance_threshold" && item.key() != "max_iterations" &&
-        item.key() != "min_points" && item.key() != "min_fraction") {
+        item.key() != "max_points" && item.key() != "min_points" &&
+        item.key() != "min_fraction") {
       throw ConfigError("`box.plane." + item.key() + "`: unknown key; expected one of "
-                        "distance_threshold, max_iterations, min_points, min_fraction");
+                        "distance_threshold, max_iterations, max_points, min_points, "
+                        "min_fraction");
     }
   }
   o.distance_threshold = number(plane, "distance_threshold", "plane.distance_threshold", 0.0,
                                 1.0, true, false);
   o.max_iterations = integer(plane, "max_iterations", "plane.max_iterations", 1, 1000000);
+  o.max_points = integer(plane, "max_points", "plane.max_points", 0, 1000000000);
   o.min_plane_points = integer(plane, "min_points", "plane.min_points", 3, 100000000);
   o.min_plane_fraction = number(plane, "min_fraction", "plane.min_fraction", 0.0, 1.0, false,
                                 false);
@@ -241,8 +247,11 @@ class BoxPrimitive final : public Primitive {
       }
     }
 
+    // CGAL's rotation search on the point budget's subsample, the extents over every point.
     box::OrientedBox obb;
-    s = box::oriented_box(pts, context.seed, obb);
+    s = box::oriented_box(plugin_support::gather(pts, plugin_support::even_sample(
+                                                          n, options_.max_points)),
+                          pts, context.seed, obb);
     if (!s.ok()) return s;
 
     model.type = type_;

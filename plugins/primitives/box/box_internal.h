@@ -18,6 +18,7 @@ struct BoxOptions {
   Band band{0.40, 1.0};               // Table I
   double distance_threshold = 0.005;  // m, RANSAC plane inlier distance
   int max_iterations = 1000;          // RANSAC iterations per plane
+  int max_points = 2000;              // RANSAC on an even subsample of at most this many (0: all)
   int min_plane_points = 30;          // a plane needs max(min_plane_points,
   double min_plane_fraction = 0.05;   //   ceil(min_plane_fraction * N)) inliers
   double remaining_ratio = 0.10;      // rho (Sec. IV-B-3): stop when fewer than rho*N remain
@@ -44,8 +45,10 @@ struct OrientedBox {
   Eigen::Vector3d extents = Eigen::Vector3d::Zero();   // full lengths along the rows
 };
 
-// CGAL's (approximately) optimal oriented bounding box; non-ok status if CGAL fails.
-Status oriented_box(const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
+// CGAL's (approximately) optimal oriented bounding box: its rotation searched on `search`
+// (a subsample, or all of `points`), its extents those of `points`. Non-ok status if CGAL fails.
+Status oriented_box(const std::vector<Eigen::Vector3d>& search,
+                    const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
                     OrientedBox& box);
 
 // Table IV.

@@ -14,21 +14,22 @@
 
 namespace primgrasp::box {
 
-Status oriented_box(const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
+Status oriented_box(const std::vector<Eigen::Vector3d>& search,
+                    const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
                     OrientedBox& box) {
   // Exact predicates: the convex hull step of the optimal box crashes on grid-like, coplanar
   // input with a plain double kernel.
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-  if (points.size() < 4) {
+  if (search.size() < 4 || points.size() < search.size()) {
     return Status::Error(Status::Code::kDegenerate, "oriented box needs at least 4 points");
   }
   // Relative to the centroid, so that the rotation search works on a centred set.
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
-  for (const Eigen::Vector3d& p : points) origin += p;
-  origin /= static_cast<double>(points.size());
+  for (const Eigen::Vector3d& p : search) origin += p;
+  origin /= static_cast<double>(search.size());
   std::vector<Kernel::Point_3> cgal_points;
-  cgal_points.reserve(points.size());
-  for (const Eigen::Vector3d& p : points) {
+  cgal_points.reserve(search.size());
+  for (const Eigen::Vector3d& p : search) {
     const Eigen::Vector3d q = p - origin;
     cgal_points.emplace_back(q.x(), q.y(), q.z());
   }

@@ -9,7 +9,10 @@
 #include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
 
+#include <Eigen/Eigenvalues>
+
 #include "box_internal.h"
+#include "common/point_budget.h"
 
 namespace primgrasp::box {
 namespace {
@@ -23,6 +26,29 @@ class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
     rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
   }
 };
+
+// Least squares (Sec. IV-B): the plane through the centroid of `inliers` normal to their
+// smallest principal direction.
+bool least_squares_plane(const std::vector<Eigen::Vector3d>& points,
+                         const std::vector<int>& inliers, Eigen::Vector3d& normal,
+                         double& offset) {
+  if (inliers.size() < 3) return false;
+  Eigen::Vector3d c = Eigen::Vector3d::Zero();
+  for (int i : inliers) c += points[static_cast<std::size_t>(i)];
+  c /= static_cast<double>(inliers.size());
+  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+  for (int i : inliers) {
+    const Eigen::Vector3d d = points[static_cast<std::size_t>(i)] - c;
+    cov.noalias() += d * d.transpose();
+  }
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(cov);
+  if (eig.info() != Eigen::Success) return false;
+  const Eigen::Vector3d n = eig.eigenvectors().col(0);
+  if (!n.allFinite() || !(n.norm() > 0.5)) return false;
+  normal = n.normalized();
+  offset = -normal.dot(c);
+  return true;
+}
 
 }  // namespace
 
@@ -46,46 +72,65 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
       static_cast<std::size_t>(std::ceil(options.min_plane_fraction * static_cast<double>(n))));
   const double stop_below = options.remaining_ratio * static_cast<double>(n);
 
-  pcl::Indices remaining(n);
-  for (std::size_t i = 0; i < n; ++i) remaining[i] = static_cast<pcl::index_t>(i);
+  // The point budget: RANSAC draws and scores its planes on an even subsample of the points
+  // (`sampled`); the least-squares refinement, the inliers and the counts use every point.
+  std::vector<char> sampled(n, 0);
+  for (int i : plugin_support::even_sample(n, options.max_points)) sampled[i] = 1;
+  const double sample_share =
+      static_cast<double>(std::count(sampled.begin(), sampled.end(), 1)) / static_cast<double>(n);
+  std::vector<int> remaining(n);
+  for (std::size_t i = 0; i < n; ++i) remaining[i] = static_cast<int>(i);
 
   while (static_cast<double>(remaining.size()) >= stop_below &&
          static_cast<int>(planes.size()) < options.max_planes &&
          remaining.size() >= min_points) {
-    auto model = std::make_shared<SeededPlaneModel>(cloud, remaining, seed + planes.size());
+    pcl::Indices candidates;
+    for (int i : remaining) {
+      if (sampled[static_cast<std::size_t>(i)]) candidates.push_back(i);
+    }
+    if (candidates.size() < 3) break;
+    auto model = std::make_shared<SeededPlaneModel>(cloud, candidates, seed + planes.size());
     pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.distance_threshold);
     ransac.setMaxIterations(options.max_iterations);
     if (!ransac.computeModel()) break;
-    pcl::Indices inliers;
-    ransac.getInliers(inliers);
+    pcl::Indices sample_inliers;
+    ransac.getInliers(sample_inliers);
     Eigen::VectorXf coefficients;
     ransac.getModelCoefficients(coefficients);
-    if (inliers.size() < min_points) break;
-    // Linear least-squares refinement on the inliers (Sec. IV-B), twice, re-selecting the
-    // inliers among the remaining points after each.
-    for (int pass = 0; pass < 2; ++pass) {
-      Eigen::VectorXf refined;
-      model->optimizeModelCoefficients(inliers, coefficients, refined);
-      if (!refined.allFinite()) break;
-      coefficients = refined;
-      model->selectWithinDistance(coefficients, options.distance_threshold, inliers);
-      if (inliers.size() < min_points) break;
+    // The plane's share of the subsample, scaled to the cluster: too small, no plane.
+    if (static_cast<double>(sample_inliers.size()) < sample_share * min_points) break;
+    // Linear least-squares refinement (Sec. IV-B), twice: on the inliers of the RANSAC plane
+    // among the remaining points, re-selecting them after each pass.
+    Eigen::Vector3d normal = coefficients.head<3>().cast<double>();
+    double offset = static_cast<double>(coefficients[3]);
+    const double norm = normal.norm();
+    if (!(norm > 0.0) || !std::isfinite(offset)) break;
+    normal /= norm;
+    offset = offset / norm - normal.dot(origin);  // back to cluster coordinates
+    std::vector<int> inliers;
+    bool ok = true;
+    for (int pass = 0; pass < 3 && ok; ++pass) {
+      inliers.clear();
+      for (int i : remaining) {
+        if (std::abs(normal.dot(points[static_cast<std::size_t>(i)]) + offset) <=
+            options.distance_threshold) {
+          inliers.push_back(i);
+        }
+      }
+      if (pass == 2 || inliers.size() < min_points) break;
+      ok = least_squares_plane(points, inliers, normal, offset);
     }
-    if (inliers.size() < min_points || !coefficients.allFinite()) break;
+    if (!ok || inliers.size() < min_points) break;
 
     Plane plane;
-    const Eigen::Vector3d normal = coefficients.head<3>().cast<double>();
-    const double norm = normal.norm();
-    if (!(norm > 0.0)) break;
-    plane.normal = normal / norm;
-    std::sort(inliers.begin(), inliers.end());
-    plane.inliers.assign(inliers.begin(), inliers.end());
+    plane.normal = normal;
+    plane.inliers = inliers;  // ascending: `remaining` is
     for (int i : plane.inliers) plane.centroid += points[static_cast<std::size_t>(i)];
     plane.centroid /= static_cast<double>(plane.inliers.size());
     plane.offset = -plane.normal.dot(plane.centroid);
     planes.push_back(std::move(plane));
 
-    pcl::Indices rest;
+    std::vector<int> rest;
     rest.reserve(remaining.size() - inliers.size());
     std::set_difference(remaining.begin(), remaining.end(), inliers.begin(), inliers.end(),
                         std::back_inserter(rest));

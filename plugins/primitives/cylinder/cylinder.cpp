@@ -37,7 +37,9 @@ const char* const kSchema = R"json({
         "normal_distance_weight": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1,
           "description": "weight of the normal's angular distance in the RANSAC inlier test"},
         "max_iterations": {"type": "integer", "minimum": 1, "default": 1000,
-          "description": "RANSAC iterations at most"}
+          "description": "RANSAC iterations at most"},
+        "max_points": {"type": "integer", "minimum": 0, "default": 2000,
+          "description": "point budget: RANSAC and the LM refinement use an even subsample of at most this many points of the cluster; the final inliers, c_c, c_h and protrusions use every point (0: all points)"}
       },
       "default": {}
     },
@@ -206,6 +208,13 @@ CylinderOptions cylinder_options(const nlohmann::json& config) {
   o.normal_distance_weight =
       number(ransac, "normal_distance_weight", o.normal_distance_weight, "ransac.");
   o.max_iterations = integer(ransac, "max_iterations", o.max_iterations, "ransac.");
+  if (ransac.contains("max_points")) {
+    const nlohmann::json& v = ransac.at("max_points");
+    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000000) {
+      bad("ransac.max_points", "an integer >= 0", v);
+    }
+    o.max_points = v.get<int>();
+  }
   if (!(o.distance_threshold > 0.0)) {
     bad("ransac.distance_threshold", "a number > 0", ransac.at("distance_threshold"));
   }

@@ -43,6 +43,8 @@ struct CylinderOptions {
   double distance_threshold = 0.005; // RANSAC and final inlier distance to the surface, m
   double normal_distance_weight = 0.1;
   int max_iterations = 1000;         // RANSAC
+  int max_points = 2000;             // RANSAC and LM on an even subsample of at most this many
+                                     // points (0: all); final inliers, c_h, protrusions: all
   double min_inlier_ratio = 0.4;     // inliers / cluster points
   double min_arc_deg = 90.0;         // circumference the inliers must cover, degrees
   int normal_neighbors = 20;         // k of the normal estimation when the cluster has none

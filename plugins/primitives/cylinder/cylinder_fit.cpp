@@ -12,6 +12,7 @@
 #include <ceres/manifold.h>
 
 #include "common/levenberg_marquardt.h"
+#include "common/point_budget.h"
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -98,12 +99,13 @@ bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inl
 // cap (its normals bend toward the axis) out of c_c and c_h (Fig. 5).
 constexpr double kMaxNormalAngleDeg = 30.0;
 
+// Among `candidates` (indices into pts), ascending.
 std::vector<int> collect_inliers(const std::vector<Eigen::Vector3d>& pts,
                                  const pcl::PointCloud<pcl::Normal>& normals, const Cyl& c,
-                                 double threshold) {
+                                 double threshold, const std::vector<int>& candidates) {
   const double min_cos = std::cos(kMaxNormalAngleDeg * M_PI / 180.0);
   std::vector<int> inliers;
-  for (std::size_t i = 0; i < pts.size(); ++i) {
+  for (const int i : candidates) {
     if (std::abs(surface_distance(c, pts[i])) > threshold) continue;
     const Eigen::Vector3d n = normals[i].getNormalVector3fMap().cast<double>();
     if (n.allFinite()) {
@@ -218,8 +220,13 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     return result;
   }
 
-  // RANSAC hypothesis with the paper's radius limits.
-  auto model = std::make_shared<SeededCylinderModel>(cloud, usable, seed);
+  // RANSAC hypothesis with the paper's radius limits, on the point budget's even subsample of
+  // the points with a normal (the model's indices; its inliers are cluster indices).
+  pcl::Indices sample;
+  for (const int k : plugin_support::even_sample(usable.size(), o.max_points)) {
+    sample.push_back(usable[static_cast<std::size_t>(k)]);
+  }
+  auto model = std::make_shared<SeededCylinderModel>(cloud, sample, seed);
   model->setInputNormals(normals);
   model->setNormalDistanceWeight(o.normal_distance_weight);
   model->setRadiusLimits(o.radius_min, o.radius_max);
@@ -244,16 +251,21 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   }
   c.axis.normalize();
 
-  // Refine on the RANSAC inliers, re-collect inliers by distance, refine once more.
+  // Refine on the RANSAC inliers, re-collect inliers by distance among the subsample, refine
+  // once more; then the final inliers among every point.
+  const std::vector<int> sample_points(sample.begin(), sample.end());
   std::vector<int> inliers(ransac_inliers.begin(), ransac_inliers.end());
   for (int round = 0; round < 2; ++round) {
     if (!refine(pts, inliers, o, c)) {
       result.status = error(Status::Code::kInternal, "Levenberg-Marquardt refinement failed");
       return result;
     }
-    inliers = collect_inliers(pts, *normals, c, o.distance_threshold);
+    inliers = collect_inliers(pts, *normals, c, o.distance_threshold, sample_points);
     if (inliers.size() < 7) break;
   }
+  std::vector<int> all(n);
+  for (std::size_t i = 0; i < n; ++i) all[i] = static_cast<int>(i);
+  inliers = collect_inliers(pts, *normals, c, o.distance_threshold, all);
 
   if (inliers.size() < static_cast<std::size_t>(kMinPoints)) {
     result.status = error(Status::Code::kNoModel,

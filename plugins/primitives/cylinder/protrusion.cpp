@@ -3,10 +3,7 @@
 
 #include <algorithm>
 
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
-#include <pcl/search/kdtree.h>
-#include <pcl/segmentation/extract_clusters.h>
+#include "primgrasp/point_grid.h"
 
 namespace primgrasp::cylinder_detail {
 
@@ -26,35 +23,48 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
   }
   if (static_cast<int>(candidates.size()) < options.min_points) return out;
 
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(candidates.size());
-  for (int i : candidates) {
-    const Eigen::Vector3f p = points[i].cast<float>();
-    cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+  // Euclidean clusters of the candidates (two are linked within cluster_tolerance, as PCL's
+  // EuclideanClusterExtraction links them), on a uniform grid: the biggest component of at
+  // least min_points; the first found of equal size (components are grown in index order).
+  std::vector<float> xyz(3 * candidates.size());
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * k) = points[candidates[k]].cast<float>();
   }
-  auto tree = std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>();
-  tree->setInputCloud(cloud);
-  pcl::EuclideanClusterExtraction<pcl::PointXYZ> extraction;
-  extraction.setClusterTolerance(options.cluster_tolerance);
-  extraction.setMinClusterSize(options.min_points);
-  extraction.setMaxClusterSize(static_cast<int>(cloud->size()));
-  extraction.setSearchMethod(tree);
-  extraction.setInputCloud(cloud);
-  std::vector<pcl::PointIndices> clusters;
-  extraction.extract(clusters);
-  if (clusters.empty()) return out;
+  PointGrid grid;
+  grid.build(xyz.data(), candidates.size(), 3, options.cluster_tolerance);
+  std::vector<int> component(candidates.size(), -1);
+  std::vector<int> biggest, current, stack;
+  for (std::size_t seed = 0; seed < candidates.size(); ++seed) {
+    if (component[seed] >= 0) continue;
+    current.clear();
+    stack.assign(1, static_cast<int>(seed));
+    component[seed] = static_cast<int>(seed);
+    while (!stack.empty()) {
+      const int k = stack.back();
+      stack.pop_back();
+      current.push_back(k);
+      grid.for_each_within(grid.point(static_cast<std::size_t>(k)), options.cluster_tolerance,
+                           [&](int j, float) {
+                             if (component[static_cast<std::size_t>(j)] < 0) {
+                               component[static_cast<std::size_t>(j)] = static_cast<int>(seed);
+                               stack.push_back(j);
+                             }
+                             return true;
+                           });
+    }
+    if (static_cast<int>(current.size()) >= options.min_points &&
+        current.size() > biggest.size()) {
+      biggest.swap(current);
+    }
+  }
+  if (biggest.empty()) return out;
 
-  // The biggest; the first of equal size (PCL's order is deterministic).
-  const pcl::PointIndices& biggest = *std::max_element(
-      clusters.begin(), clusters.end(), [](const pcl::PointIndices& a, const pcl::PointIndices& b) {
-        return a.indices.size() < b.indices.size();
-      });
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int j : biggest.indices) {
-    out.points.push_back(candidates[j]);
-    centroid += points[candidates[j]];
+  for (int j : biggest) {
+    out.points.push_back(candidates[static_cast<std::size_t>(j)]);
+    centroid += points[candidates[static_cast<std::size_t>(j)]];
   }
-  centroid /= static_cast<double>(biggest.indices.size());
+  centroid /= static_cast<double>(biggest.size());
   // c_pr: the part of (centroid - c_c) orthogonal to the axis.
   Eigen::Vector3d dir = centroid - center;
   dir -= dir.dot(axis) * axis;

@@ -35,7 +35,9 @@ const char* const kSchema = R"json({
         "distance_threshold": {"type": "number", "exclusiveMinimum": 0, "default": 0.005,
           "description": "inlier distance to the sphere surface, m (RANSAC and final inliers)"},
         "max_iterations": {"type": "integer", "minimum": 1, "default": 1000,
-          "description": "RANSAC iterations"}
+          "description": "RANSAC iterations"},
+        "max_points": {"type": "integer", "minimum": 0, "default": 2000,
+          "description": "point budget: RANSAC and the LM refinement use an even subsample of at most this many points of the cluster, the final inliers every point (0: all points)"}
       },
       "default": {}
     },
@@ -159,8 +161,8 @@ std::unique_ptr<Primitive> make_sphere(const nlohmann::json& config) {
   const nlohmann::json& r = c.at("ransac");
   if (!r.is_object()) bad("ransac", "an object", r);
   for (const auto& [key, value] : r.items()) {
-    if (key != "distance_threshold" && key != "max_iterations") {
-      bad("ransac." + key, "no such key (distance_threshold, max_iterations)", value);
+    if (key != "distance_threshold" && key != "max_iterations" && key != "max_points") {
+      bad("ransac." + key, "no such key (distance_threshold, max_iterations, max_points)", value);
     }
   }
   o.distance_threshold = number(r.at("distance_threshold"), "ransac.distance_threshold");
@@ -172,6 +174,11 @@ std::unique_ptr<Primitive> make_sphere(const nlohmann::json& config) {
     bad("ransac.max_iterations", "an integer >= 1", it);
   }
   o.max_iterations = static_cast<int>(it.get<long long>());
+  const nlohmann::json& mp = r.at("max_points");
+  if (!mp.is_number_integer() || mp.get<long long>() < 0 || mp.get<long long>() > 1000000000) {
+    bad("ransac.max_points", "an integer >= 0", mp);
+  }
+  o.max_points = static_cast<int>(mp.get<long long>());
   o.min_inlier_ratio = number(c.at("min_inlier_ratio"), "min_inlier_ratio");
   if (!(o.min_inlier_ratio > 0.0 && o.min_inlier_ratio <= 1.0)) {
     bad("min_inlier_ratio", "a number in (0, 1]", c.at("min_inlier_ratio"));

@@ -14,6 +14,7 @@
 #include <pcl/sample_consensus/sac_model_sphere.h>
 
 #include "common/levenberg_marquardt.h"
+#include "common/point_budget.h"
 
 namespace primgrasp::sphere_detail {
 namespace {
@@ -89,10 +90,14 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
     return out;
   }
 
-  // RANSAC hypothesis in coordinates centred on the mean, for float precision.
+  // RANSAC hypothesis in coordinates centred on the mean, for float precision, on the point
+  // budget's even subsample (sample index k is cluster point sample[k]).
+  const std::vector<int> sample = plugin_support::even_sample(points.size(), o.max_points);
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->resize(n);
-  for (int i = 0; i < n; ++i) (*cloud)[i].getVector3fMap() = (points[i] - mean).cast<float>();
+  cloud->resize(sample.size());
+  for (std::size_t k = 0; k < sample.size(); ++k) {
+    (*cloud)[k].getVector3fMap() = (points[sample[k]] - mean).cast<float>();
+  }
   auto model = std::make_shared<SeededSphereModel>(cloud, seed);
   model->setRadiusLimits(o.radius_min, o.radius_max);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, o.distance_threshold);
@@ -110,9 +115,9 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
 
   // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards).
   ceres::Problem problem;
-  for (const auto i : ransac_inliers) {
+  for (const auto k : ransac_inliers) {
     problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SphereResidual, 1, 3, 1>(
-                                 new SphereResidual(points[i])),
+                                 new SphereResidual(points[sample[k]])),
                              nullptr, c, r);
   }
   problem.SetParameterLowerBound(r, 0, o.radius_min);

@@ -1,7 +1,8 @@
-// A uniform grid over a point set for exact fixed-radius neighbour queries (internal header).
+// A uniform grid over a point set for exact fixed-radius neighbour queries. Header-only, no
+// PCL: for the core's stages and for plugins (the cylinder's protrusion clustering).
 //
 // Replaces a kd-tree where every query has the same radius (Euclidean clustering, radius
-// outlier removal, MLS): the points are bucketed by cell (cell side chosen by the caller, about
+// outlier removal, MLS, surface variation, protrusions): the points are bucketed by cell (cell side chosen by the caller, about
 // the query radius), a cell is found by an open-addressing hash of its integer coordinates, and
 // a query visits the cells within reach. The answers are exactly those of a radius search
 // (squared float distance <= radius^2, the test PCL's FLANN search makes). All buffers are
@@ -17,7 +18,7 @@
 
 #include <Eigen/Core>
 
-namespace primgrasp::internal {
+namespace primgrasp {
 
 class PointGrid {
  public:
@@ -176,4 +177,4 @@ class PointGrid {
   std::vector<int> order_;
 };
 
-}  // namespace primgrasp::internal
+}  // namespace primgrasp
