@@ -30,7 +30,9 @@ class IntentScorer;
 
 // 2: the intent_scorer kind (IntentScorer, make_intent_scorer) and
 //    Primitive::surface_distances (selection by comparing fits).
-inline constexpr std::uint32_t kPluginAbiVersion = 2;
+// 3: FitContext::for_comparison and Primitive::complete (a compared fit is completed only
+//    when it wins).
+inline constexpr std::uint32_t kPluginAbiVersion = 3;
 
 enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2, kIntentScorer = 3 };
 // "primitive", "robot", "intent_scorer"

@@ -16,6 +16,10 @@ class GraspStrategy;
 
 struct FitContext {
   std::uint64_t seed = 42;  // RANSAC seed: the same seed and cluster give the same model
+  // True when the model only takes part in selection.method `compare`: the core scores it with
+  // surface_distances() and calls complete() on it only if it wins. A plugin may then leave out
+  // what only its grasps or the output need (the box leaves out CGAL's oriented box).
+  bool for_comparison = false;
 };
 
 // A primitive plugin (sphere, cylinder, box, ...).
@@ -52,6 +56,14 @@ class PRIMGRASP_EXPORT Primitive {
   // comparison and is chosen by its Delta band alone (Table I).
   virtual std::vector<double> surface_distances(const PrimitiveModel& model,
                                                 const std::vector<Eigen::Vector3d>& points) const;
+
+  // Completes a model that fit() returned with context.for_comparison true, so that it equals
+  // what fit() returns with for_comparison false for the same cluster and seed (same params, in
+  // the same order; checked by the conformance kit). Non-ok status with a one-line reason if
+  // that fails (the object then gets no primitive). Const and thread-safe. The default does
+  // nothing and returns ok: for a plugin that leaves nothing out.
+  virtual Status complete(PrimitiveModel& model, const Cluster& cluster,
+                          const FitContext& context) const;
 };
 
 }  // namespace primgrasp

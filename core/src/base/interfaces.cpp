@@ -13,6 +13,10 @@ RobotAdapter::~RobotAdapter() = default;
 IntentScorer::~IntentScorer() = default;
 
 // Not taking part in the fit comparison unless a plugin says how far points are from its model.
+Status Primitive::complete(PrimitiveModel&, const Cluster&, const FitContext&) const {
+  return Status::Ok();
+}
+
 std::vector<double> Primitive::surface_distances(const PrimitiveModel&,
                                                  const std::vector<Eigen::Vector3d>&) const {
   return {};

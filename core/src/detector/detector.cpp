@@ -66,19 +66,22 @@ struct Detector::Impl {
   // point budget), score it by the fraction of the cluster within fit_tolerance of its solid
   // (Primitive::surface_distances; -1 when the fit fails) and return the index into `cands` of
   // the winner: the band's primitive (cands[0]) unless another explains more than fit_margin
-  // more, or the band's fit fails and another's does not. The fits are kept in `fits` (one per
-  // candidate), so the winner is not fitted twice. A primitive without distances does not take
-  // part (and when it is the band's, its band decides).
+  // more, or the band's fit fails and another's does not. The fits (FitContext::for_comparison)
+  // are kept in `fits`, one per candidate: the winner's is completed, not fitted twice. A
+  // primitive without distances does not take part (and when it is the band's, its band
+  // decides).
   int compare_fits(const Cluster& cluster, const std::vector<int>& cands,
                    const FitContext& context, DetectedObject& object,
                    std::vector<FitResult>& fits, std::vector<StageTiming>& timings) const {
     fits.assign(cands.size(), FitResult{});
+    FitContext compared = context;
+    compared.for_comparison = true;
     int best = 0;
     double best_explained = -1.0;
     for (std::size_t c = 0; c < cands.size(); ++c) {
       const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[c])];
       auto t0 = Clock::now();
-      fits[c] = primitive.fit(cluster, context);
+      fits[c] = primitive.fit(cluster, compared);
       add_time(timings, "fit_" + primitive.type(), ms_since(t0));
       t0 = Clock::now();
       double explained = -1.0;
@@ -138,6 +141,11 @@ struct Detector::Impl {
       best = compare_fits(cluster, cands, context, object, fits, timings);
       chosen_primitive = primitives[static_cast<std::size_t>(cands[best])].get();
       fit = std::move(fits[static_cast<std::size_t>(best)]);
+      if (fit.status.ok()) {  // what only the winner needs (Primitive::complete)
+        t0 = Clock::now();
+        fit.status = chosen_primitive->complete(fit.model, cluster, context);
+        add_time(timings, "fit_" + chosen_primitive->type(), ms_since(t0));
+      }
     } else {
       t0 = Clock::now();
       fit = chosen_primitive->fit(cluster, context);

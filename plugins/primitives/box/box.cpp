@@ -195,6 +195,22 @@ class BoxPrimitive final : public Primitive {
     return result;
   }
 
+  // The oriented box a compared fit left out, in the place fit() puts it (after v1).
+  Status complete(PrimitiveModel& model, const Cluster& cluster,
+                  const FitContext& context) const override {
+    if (model.type != type_ || model.find("v1") == nullptr) {
+      return Status::Error(Status::Code::kInvalidInput, "box: complete() needs a box model");
+    }
+    if (model.find("obb_extents") != nullptr) return Status::Ok();  // already complete
+    PrimitiveModel obb;
+    const Status s = set_oriented_box(obb, cluster, context);
+    if (!s.ok()) return s;
+    auto at = model.params.begin();
+    while (at != model.params.end() && at->name != "v1") ++at;
+    model.params.insert(at + 1, obb.params.begin(), obb.params.end());
+    return Status::Ok();
+  }
+
  private:
   Status fit_into(const Cluster& cluster, const FitContext& context,
                   PrimitiveModel& model) const {
@@ -247,24 +263,17 @@ class BoxPrimitive final : public Primitive {
       }
     }
 
-    // CGAL's rotation search on the point budget's subsample, the extents over every point.
-    box::OrientedBox obb;
-    s = box::oriented_box(plugin_support::gather(pts, plugin_support::even_sample(
-                                                          n, options_.max_points)),
-                          pts, context.seed, obb);
-    if (!s.ok()) return s;
-
     model.type = type_;
     model.params.clear();
     model.set("centroid", b_c);
     model.set("v0", v0);
     model.set("v1", v1);
-    model.set("obb_center", obb.center);
-    std::vector<double> axes;
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) axes.push_back(obb.axes(r, c));
-    model.set("obb_axes", axes);
-    model.set("obb_extents", obb.extents);
+    // CGAL's oriented box (extents for the grasps' widths): left to complete() when the model
+    // is only compared (FitContext::for_comparison), since only a winner needs it.
+    if (!context.for_comparison) {
+      s = set_oriented_box(model, cluster, context);
+      if (!s.ok()) return s;
+    }
     model.set("num_planes", std::vector<double>{static_cast<double>(planes.size())});
     std::vector<int> inliers;
     for (std::size_t i = 0; i < planes.size(); ++i) {
@@ -294,6 +303,27 @@ class BoxPrimitive final : public Primitive {
           return Status::Error(Status::Code::kInternal, "non-finite box parameter " + p.name);
         }
       }
+    }
+    return Status::Ok();
+  }
+
+  // CGAL's rotation search on the point budget's subsample, the extents over every point.
+  Status set_oriented_box(PrimitiveModel& model, const Cluster& cluster,
+                          const FitContext& context) const {
+    const std::vector<Eigen::Vector3d>& pts = cluster.points;
+    box::OrientedBox obb;
+    const Status s = box::oriented_box(
+        plugin_support::gather(pts, plugin_support::even_sample(pts.size(), options_.max_points)),
+        pts, context.seed, obb);
+    if (!s.ok()) return s;
+    model.set("obb_center", obb.center);
+    std::vector<double> axes;
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) axes.push_back(obb.axes(r, c));
+    model.set("obb_axes", axes);
+    model.set("obb_extents", obb.extents);
+    for (const double x : obb.extents) {
+      if (!std::isfinite(x)) return Status::Error(Status::Code::kInternal, "non-finite box extents");
     }
     return Status::Ok();
   }

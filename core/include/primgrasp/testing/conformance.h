@@ -555,6 +555,36 @@ inline CheckResult check_sample(const Primitive& p, const RobotAdapter& robot, c
     return r;
   }
   r.merge(check_model(o.fit, p, c), "model: ");
+  // A compared fit (FitContext::for_comparison) completed by complete() equals the plain fit.
+  try {
+    FitContext compared{pc.seed};
+    compared.for_comparison = true;
+    FitResult partial = p.fit(c, compared);
+    if (!partial.status.ok()) {
+      r.fail("fit with for_comparison failed where the plain fit did not: " +
+             partial.status.message);
+    } else {
+      const Status done = p.complete(partial.model, c, FitContext{pc.seed});
+      if (!done.ok()) {
+        r.fail("complete() failed: " + done.message);
+      } else if (partial.model.params.size() != o.fit.model.params.size()) {
+        r.fail("complete(): " + std::to_string(partial.model.params.size()) +
+               " params, the plain fit has " + std::to_string(o.fit.model.params.size()));
+      } else {
+        for (std::size_t i = 0; i < partial.model.params.size(); ++i) {
+          const NamedParam& a = partial.model.params[i];
+          const NamedParam& b = o.fit.model.params[i];
+          if (a.name != b.name || a.values != b.values) {
+            r.fail("complete(): param " + std::to_string(i) + " `" + a.name +
+                   "` differs from the plain fit's `" + b.name + "`");
+            break;
+          }
+        }
+      }
+    }
+  } catch (const std::exception& e) {
+    r.fail(std::string("for_comparison / complete() threw: ") + e.what());
+  }
   // Fit comparison (optional): one finite distance >= 0 per point, the inliers near the surface.
   const std::vector<double> dist = p.surface_distances(o.fit.model, c.points);
   if (!dist.empty()) {
