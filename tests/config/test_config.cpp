@@ -15,6 +15,7 @@
 #include "primgrasp/config.h"
 #include "primgrasp/error.h"
 #include "primgrasp/plugin.h"
+#include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
 #include "primgrasp/registry.h"
@@ -44,23 +45,22 @@ const char* kGripperSchema = R"({
 })";
 
 const PluginDescriptor* sphere() {
-  static PluginDescriptor d{kPluginAbiVersion, PluginKind::kPrimitive, "sphere", "1.0.0",
-                            kSphereSchema, &no_primitive, nullptr, true};
+  static const PluginDescriptor d =
+      make_plugin_descriptor("sphere", "1.0.0", kSphereSchema, &no_primitive);
   return &d;
 }
 const PluginDescriptor* cylinder() {
-  static PluginDescriptor d{kPluginAbiVersion, PluginKind::kPrimitive, "cylinder", "1.0.0",
-                            kOpenSchema, &no_primitive, nullptr, true};
+  static const PluginDescriptor d =
+      make_plugin_descriptor("cylinder", "1.0.0", kOpenSchema, &no_primitive);
   return &d;
 }
 const PluginDescriptor* box() {
-  static PluginDescriptor d{kPluginAbiVersion, PluginKind::kPrimitive, "box", "1.0.0", "{}",
-                            &no_primitive, nullptr, true};
+  static const PluginDescriptor d = make_plugin_descriptor("box", "1.0.0", "{}", &no_primitive);
   return &d;
 }
 const PluginDescriptor* gripper() {
-  static PluginDescriptor d{kPluginAbiVersion, PluginKind::kRobotAdapter, "parallel_gripper",
-                            "1.0.0", kGripperSchema, nullptr, &no_robot, true};
+  static const PluginDescriptor d =
+      make_plugin_descriptor("parallel_gripper", "1.0.0", kGripperSchema, &no_robot);
   return &d;
 }
 

@@ -16,6 +16,9 @@
 
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
+#include "primgrasp/intent_scorer.h"
+#include "primgrasp/plugin_descriptor.h"
+#include "primgrasp/primitive.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
 
@@ -291,6 +294,44 @@ TEST_F(Registry, AddStaticRunsTheSameChecks) {
   EXPECT_THAT(refuse(d), HasSubstr("is not a JSON object"));
   PluginRegistry registry;
   EXPECT_THAT(error_of([&] { registry.add_static(nullptr); }), HasSubstr("no descriptor"));
+}
+
+std::unique_ptr<Primitive> null_primitive(const nlohmann::json&) { return nullptr; }
+std::unique_ptr<IntentScorer> null_scorer(const nlohmann::json&) { return nullptr; }
+
+// make_plugin_descriptor: the kind follows the factory's type, only that factory is set, and
+// the result passes the registry's checks.
+TEST(MakePluginDescriptor, KindFollowsTheFactory) {
+  constexpr PluginDescriptor p = make_plugin_descriptor("p", "1.2.3", "{}", &null_primitive);
+  const PluginDescriptor r =
+      make_plugin_descriptor("r", "0.1.0", "{}", &make_parallel_gripper, /*thread_safe=*/false);
+  const PluginDescriptor s = make_plugin_descriptor("s", "2.0.0", "{}", &null_scorer);
+  EXPECT_EQ(p.abi_version, kPluginAbiVersion);
+  EXPECT_EQ(p.kind, PluginKind::kPrimitive);
+  EXPECT_STREQ(p.name, "p");
+  EXPECT_STREQ(p.version, "1.2.3");
+  EXPECT_STREQ(p.config_schema, "{}");
+  EXPECT_EQ(p.make_primitive, &null_primitive);
+  EXPECT_EQ(p.make_robot_adapter, nullptr);
+  EXPECT_EQ(p.make_intent_scorer, nullptr);
+  EXPECT_TRUE(p.thread_safe);
+
+  EXPECT_EQ(r.abi_version, kPluginAbiVersion);
+  EXPECT_EQ(r.kind, PluginKind::kRobotAdapter);
+  EXPECT_EQ(r.make_robot_adapter, &make_parallel_gripper);
+  EXPECT_EQ(r.make_primitive, nullptr);
+  EXPECT_EQ(r.make_intent_scorer, nullptr);
+  EXPECT_FALSE(r.thread_safe);
+
+  EXPECT_EQ(s.kind, PluginKind::kIntentScorer);
+  EXPECT_EQ(s.make_intent_scorer, &null_scorer);
+  EXPECT_EQ(s.make_primitive, nullptr);
+  EXPECT_EQ(s.make_robot_adapter, nullptr);
+
+  PluginRegistry registry;
+  for (const PluginDescriptor* d : {&p, &r, &s}) {
+    EXPECT_EQ(error_of([&] { registry.add_static(d); }), "(no PluginError)") << d->name;
+  }
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin.h"
+#include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
 
@@ -200,16 +201,8 @@ std::unique_ptr<Primitive> make_ellipsoid(const nlohmann::json& config) {
 }
 
 const PluginDescriptor* ellipsoid_descriptor() {
-  static const PluginDescriptor d = [] {
-    PluginDescriptor d;
-    d.kind = PluginKind::kPrimitive;
-    d.name = "ellipsoid";
-    d.version = "0.1.0";
-    d.config_schema = kSchema;
-    d.make_primitive = &make_ellipsoid;
-    d.thread_safe = true;
-    return d;
-  }();
+  static const PluginDescriptor d =
+      make_plugin_descriptor("ellipsoid", "0.1.0", kSchema, &make_ellipsoid);
   return &d;
 }
 

@@ -10,6 +10,7 @@
 #include "common/config_checks.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
+#include "primgrasp/plugin_descriptor.h"
 
 namespace primgrasp {
 namespace {
@@ -94,16 +95,8 @@ std::unique_ptr<IntentScorer> make_distance_orientation(const nlohmann::json& co
 }
 
 const PluginDescriptor* distance_orientation_descriptor() {
-  static const PluginDescriptor d = [] {
-    PluginDescriptor d;
-    d.kind = PluginKind::kIntentScorer;
-    d.name = "distance_orientation";
-    d.version = "1.0.0";
-    d.config_schema = kSchema;
-    d.make_intent_scorer = &make_distance_orientation;
-    d.thread_safe = true;
-    return d;
-  }();
+  static const PluginDescriptor d =
+      make_plugin_descriptor("distance_orientation", "1.0.0", kSchema, &make_distance_orientation);
   return &d;
 }
 

@@ -16,6 +16,7 @@
 #include "common/config_checks.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
+#include "primgrasp/plugin_descriptor.h"
 
 namespace primgrasp {
 namespace {
@@ -115,16 +116,8 @@ std::unique_ptr<IntentScorer> make_goal_inference(const nlohmann::json& config) 
 }
 
 const PluginDescriptor* goal_inference_descriptor() {
-  static const PluginDescriptor d = [] {
-    PluginDescriptor d;
-    d.kind = PluginKind::kIntentScorer;
-    d.name = "goal_inference";
-    d.version = "1.0.0";
-    d.config_schema = kSchema;
-    d.make_intent_scorer = &make_goal_inference;
-    d.thread_safe = true;
-    return d;
-  }();
+  static const PluginDescriptor d =
+      make_plugin_descriptor("goal_inference", "1.0.0", kSchema, &make_goal_inference);
   return &d;
 }
 

@@ -11,6 +11,7 @@
 #include "box_internal.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
+#include "primgrasp/plugin_descriptor.h"
 
 namespace primgrasp {
 namespace {
@@ -294,16 +295,7 @@ class BoxPrimitive final : public Primitive {
   box::BoxGraspStrategy strategy_;
 };
 
-const PluginDescriptor kDescriptor = [] {
-  PluginDescriptor d;
-  d.kind = PluginKind::kPrimitive;
-  d.name = "box";
-  d.version = "1.0.0";
-  d.config_schema = kSchema;
-  d.make_primitive = &make_box;
-  d.thread_safe = true;
-  return d;
-}();
+const PluginDescriptor kDescriptor = make_plugin_descriptor("box", "1.0.0", kSchema, &make_box);
 
 }  // namespace
 

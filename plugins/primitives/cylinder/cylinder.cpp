@@ -9,6 +9,7 @@
 #include "model_params.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
+#include "primgrasp/plugin_descriptor.h"
 
 namespace primgrasp {
 namespace {
@@ -159,16 +160,8 @@ class CylinderPrimitive final : public Primitive {
 };
 
 const PluginDescriptor* descriptor() {
-  static const PluginDescriptor d = [] {
-    PluginDescriptor out;
-    out.kind = PluginKind::kPrimitive;
-    out.name = "cylinder";
-    out.version = "1.0.0";
-    out.config_schema = kSchema;
-    out.make_primitive = &make_cylinder;
-    out.thread_safe = true;
-    return out;
-  }();
+  static const PluginDescriptor d =
+      make_plugin_descriptor("cylinder", "1.0.0", kSchema, &make_cylinder);
   return &d;
 }
 

@@ -7,6 +7,7 @@
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
+#include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/robot_adapter.h"
 #include "sphere_fit.h"
 
@@ -180,18 +181,9 @@ std::unique_ptr<Primitive> make_sphere(const nlohmann::json& config) {
 }
 
 const PluginDescriptor* sphere_descriptor() {
-  static const PluginDescriptor descriptor = [] {
-    PluginDescriptor d;
-    d.abi_version = kPluginAbiVersion;
-    d.kind = PluginKind::kPrimitive;
-    d.name = "sphere";
-    d.version = "1.0.0";
-    d.config_schema = kSchema;
-    d.make_primitive = &make_sphere;
-    d.thread_safe = true;
-    return d;
-  }();
-  return &descriptor;
+  static const PluginDescriptor d =
+      make_plugin_descriptor("sphere", "1.0.0", kSchema, &make_sphere);
+  return &d;
 }
 
 }  // namespace primgrasp

@@ -6,6 +6,7 @@
 
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
+#include "primgrasp/plugin_descriptor.h"
 
 namespace primgrasp {
 namespace {
@@ -100,18 +101,9 @@ std::unique_ptr<RobotAdapter> make_mico(const nlohmann::json& config) {
 }
 
 const PluginDescriptor* mico_descriptor() {
-  static const PluginDescriptor descriptor = [] {
-    PluginDescriptor d;
-    d.abi_version = kPluginAbiVersion;
-    d.kind = PluginKind::kRobotAdapter;
-    d.name = "mico";
-    d.version = "1.0.0";
-    d.config_schema = mico_schema();
-    d.make_robot_adapter = &factory;
-    d.thread_safe = true;
-    return d;
-  }();
-  return &descriptor;
+  static const PluginDescriptor d =
+      make_plugin_descriptor("mico", "1.0.0", mico_schema(), &factory);
+  return &d;
 }
 
 }  // namespace primgrasp

@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "primgrasp/error.h"
+#include "primgrasp/plugin_descriptor.h"
 
 namespace primgrasp {
 namespace {
@@ -215,18 +216,9 @@ std::unique_ptr<RobotAdapter> make_parallel_gripper(const nlohmann::json& config
 }
 
 const PluginDescriptor* parallel_gripper_descriptor() {
-  static const PluginDescriptor descriptor = [] {
-    PluginDescriptor d;
-    d.abi_version = kPluginAbiVersion;
-    d.kind = PluginKind::kRobotAdapter;
-    d.name = "parallel_gripper";
-    d.version = "1.0.0";
-    d.config_schema = kSchema;
-    d.make_robot_adapter = &factory;
-    d.thread_safe = true;
-    return d;
-  }();
-  return &descriptor;
+  static const PluginDescriptor d =
+      make_plugin_descriptor("parallel_gripper", "1.0.0", kSchema, &factory);
+  return &d;
 }
 
 }  // namespace primgrasp

@@ -13,6 +13,7 @@
 
 #include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin.h"
+#include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
 
@@ -142,16 +143,7 @@ std::unique_ptr<Primitive> make(const nlohmann::json& config) {
 }
 
 const PluginDescriptor* descriptor() {
-  static const PluginDescriptor d = [] {
-    PluginDescriptor d;
-    d.kind = PluginKind::kPrimitive;
-    d.name = BROKEN_NAME;
-    d.version = "0.0.1";
-    d.config_schema = kSchema;
-    d.make_primitive = &make;
-    d.thread_safe = true;
-    return d;
-  }();
+  static const PluginDescriptor d = make_plugin_descriptor(BROKEN_NAME, "0.0.1", kSchema, &make);
   return &d;
 }
 }  // namespace
