@@ -9,38 +9,17 @@
 
 #include "primgrasp/error.h"
 #include "primgrasp/synth.h"
+#include "synth_fixture.h"
 
 namespace primgrasp {
 namespace {
 
-Eigen::Vector3d vec3(const nlohmann::json& j) {
-  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
-}
-Eigen::Matrix3d mat3(const nlohmann::json& j) {
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = j.at(r).at(c).get<double>();
-  return m;
-}
-Eigen::Matrix4d mat4(const nlohmann::json& j) {
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = j.at(r).at(c).get<double>();
-  return m;
-}
+using synth_test::base_points;
+using synth_test::mat3;
+using synth_test::mat4;
+using synth_test::vec3;
 
 bool is_nan(const Eigen::Vector3f& p) { return std::isnan(p.x()) || std::isnan(p.y()) || std::isnan(p.z()); }
-
-// All points of label `label`, in the base frame.
-std::vector<Eigen::Vector3d> base_points(const SynthResult& r, std::uint32_t label) {
-  const Eigen::Matrix4d T = mat4(r.ground_truth["camera_to_base"]);
-  std::vector<Eigen::Vector3d> out;
-  for (std::size_t i = 0; i < r.cloud.size(); ++i) {
-    if (r.cloud.labels[i] != label) continue;
-    out.push_back((T * r.cloud.points[i].cast<double>().homogeneous()).head<3>());
-  }
-  return out;
-}
 
 double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
   const Eigen::Vector3d ab = b - a;
@@ -272,13 +251,7 @@ TEST(Synth, NaNExactlyWhereTheRayMisses) {
 
 // Expects a ConfigError whose message contains every piece of `parts`.
 void expect_config_error(const std::string& yaml, const std::vector<std::string>& parts) {
-  try {
-    render_scene_string(yaml, "scene.yaml");
-    ADD_FAILURE() << "no ConfigError for:\n" << yaml;
-  } catch (const ConfigError& e) {
-    for (const auto& part : parts) EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-        << "message `" << e.what() << "` lacks `" << part << "`";
-  }
+  synth_test::expect_error<ConfigError>(yaml, parts);
 }
 
 TEST(Synth, BadScenesAreConfigErrorsWithLine) {

@@ -16,35 +16,15 @@
 #include "primgrasp/error.h"
 #include "primgrasp/synth.h"
 #include "synth/mesh.h"
+#include "synth_fixture.h"
 
 namespace primgrasp {
 namespace {
 
-Eigen::Vector3d vec3(const nlohmann::json& j) {
-  return {j.at(0).get<double>(), j.at(1).get<double>(), j.at(2).get<double>()};
-}
-Eigen::Matrix3d mat3(const nlohmann::json& j) {
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 3; ++c) m(r, c) = j.at(r).at(c).get<double>();
-  return m;
-}
-Eigen::Matrix4d mat4(const nlohmann::json& j) {
-  Eigen::Matrix4d m;
-  for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 4; ++c) m(r, c) = j.at(r).at(c).get<double>();
-  return m;
-}
-
-std::vector<Eigen::Vector3d> base_points(const SynthResult& r, std::uint32_t label) {
-  const Eigen::Matrix4d T = mat4(r.ground_truth["camera_to_base"]);
-  std::vector<Eigen::Vector3d> out;
-  for (std::size_t i = 0; i < r.cloud.size(); ++i) {
-    if (r.cloud.labels[i] != label) continue;
-    out.push_back((T * r.cloud.points[i].cast<double>().homogeneous()).head<3>());
-  }
-  return out;
-}
+using synth_test::base_points;
+using synth_test::expect_error;
+using synth_test::mat3;
+using synth_test::vec3;
 
 std::string ycb(const std::string& name) {
   return std::string(PRIMGRASP_SHARED_DATA_DIR) + "/meshes/ycb/" + name + "/textured.obj";
@@ -285,20 +265,6 @@ TEST(SynthMesh, ObjCubeRendersLikeABox) {
   const double yaw = std::fmod(std::atan2(x_axis.y(), x_axis.x()) * 180 / M_PI + 360.0, 90.0);
   EXPECT_NEAR(yaw, 30.0, 1e-6);
   std::filesystem::remove_all(dir);
-}
-
-// Expects an exception of type E whose message contains every piece of `parts`.
-template <typename E>
-void expect_error(const std::string& yaml, const std::vector<std::string>& parts) {
-  try {
-    render_scene_string(yaml, "scene.yaml");
-    ADD_FAILURE() << "no exception for:\n" << yaml;
-  } catch (const E& e) {
-    for (const auto& part : parts) {
-      EXPECT_NE(std::string(e.what()).find(part), std::string::npos)
-          << "message `" << e.what() << "` lacks `" << part << "`";
-    }
-  }
 }
 
 TEST(SynthMesh, BadMeshObjectsAreClearErrors) {
