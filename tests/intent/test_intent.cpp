@@ -399,6 +399,17 @@ TEST(ReadDetection, ErrorsNameTheSourceAndTheKey) {
   EXPECT_THROW((void)read_detection("/nonexistent/d.json"), InputError);
 }
 
+// A file that is not JSON: one InputError naming the file and where the syntax breaks.
+TEST(ReadDetection, SyntaxErrorNamesTheFileAndThePosition) {
+  const auto dir = std::filesystem::path(PRIMGRASP_BINARY_DIR) / "tests" / "intent_tmp";
+  std::filesystem::create_directories(dir);
+  const std::string path = (dir / "truncated_detection.json").string();
+  std::ofstream(path) << "{\"objects\": [\n  {\"id\": 0,\n";
+  EXPECT_THAT([&] { (void)read_detection(path); },
+              ::testing::ThrowsMessage<InputError>(::testing::AllOf(
+                  HasSubstr("cannot parse detection '" + path + "'"), HasSubstr("line 3"))));
+}
+
 TEST(RollPitchYaw, RecoversZyxAnglesOfTheRelativeRotation) {
   const Eigen::Quaterniond a = rz(25) * Eigen::Quaterniond(Eigen::AngleAxisd(0.3, Eigen::Vector3d::UnitX()));
   const Eigen::Quaterniond delta = Eigen::AngleAxisd(30 * kDeg, Eigen::Vector3d::UnitZ()) *

@@ -210,14 +210,11 @@ Detection read_detection(const std::string& path) {
   if (!in) throw InputError("cannot read detection '" + path + "'");
   std::ostringstream text;
   text << in.rdbuf();
-  const json document = json::parse(text.str(), nullptr, false);
-  if (document.is_discarded()) {
-    // Re-parse with exceptions for the position of the syntax error.
-    try {
-      (void)json::parse(text.str());
-    } catch (const json::exception& e) {
-      throw InputError("cannot parse detection '" + path + "': " + e.what());
-    }
+  json document;
+  try {
+    document = json::parse(text.str());  // the exception gives the syntax error's position
+  } catch (const json::exception& e) {
+    throw InputError("cannot parse detection '" + path + "': " + e.what());
   }
   return detection_from_json(document, path);
 }
