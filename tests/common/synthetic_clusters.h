@@ -63,31 +63,8 @@ inline Cluster sample_cylinder(const Eigen::Vector3d& center, const Eigen::Vecto
                                const HandleSpec& handle = {}) {
   std::mt19937_64 rng(o.seed);
   Cluster c;
+  shapes::detail::add_cylinder(center, axis, r, h, o, rng, c);  // wall and caps, as the kit's
   const Eigen::Vector3d a = axis.normalized();
-  const Eigen::Vector3d u = a.unitOrthogonal();
-  const Eigen::Vector3d v = a.cross(u);
-  const int n_round = std::max(8, static_cast<int>(2 * M_PI * r / o.spacing));
-  const int n_h = std::max(2, static_cast<int>(h / o.spacing));
-  for (int i = 0; i <= n_h; ++i) {
-    const double t = -h / 2 + h * i / n_h;
-    for (int j = 0; j < n_round; ++j) {
-      const double phi = 2 * M_PI * j / n_round;
-      const Eigen::Vector3d n = std::cos(phi) * u + std::sin(phi) * v;
-      detail::add_if_visible(center + t * a + r * n, n, o, rng, c);
-    }
-  }
-  for (int side = -1; side <= 1; side += 2) {  // caps
-    const int n_r = std::max(1, static_cast<int>(r / o.spacing));
-    for (int i = 0; i <= n_r; ++i) {
-      const double rr = r * i / n_r;
-      const int n_phi = std::max(1, static_cast<int>(2 * M_PI * rr / o.spacing));
-      for (int j = 0; j < n_phi; ++j) {
-        const double phi = 2 * M_PI * j / n_phi;
-        const Eigen::Vector3d p = center + side * (h / 2) * a + rr * (std::cos(phi) * u + std::sin(phi) * v);
-        detail::add_if_visible(p, side * a, o, rng, c);
-      }
-    }
-  }
   if (handle.enabled) {
     // Half torus in the plane spanned by the axis and the handle direction.
     const Eigen::Vector3d d = (handle.direction - handle.direction.dot(a) * a).normalized();

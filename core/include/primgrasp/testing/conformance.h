@@ -380,27 +380,41 @@ inline CheckResult check_schema_documented(const std::string& schema_text) {
 
 // ---- descriptor --------------------------------------------------------------------------------
 
-// Descriptor: the ABI version first, then the kind, a name [a-z0-9_]+, a version x.y.z, the
-// factory of its kind (and only that one), schema text present.
-inline CheckResult check_descriptor(const PluginDescriptor* d) {
-  CheckResult r;
+namespace detail {
+// A descriptor that is not null and has this ABI version: nothing else is read otherwise, and
+// the ABI failure stands alone.
+inline bool descriptor_readable(const PluginDescriptor* d, CheckResult& r) {
   if (d == nullptr) {
     r.fail("descriptor is null");
-    return r;
+    return false;
   }
   if (d->abi_version != kPluginAbiVersion) {
     r.fail("abi_version " + std::to_string(d->abi_version) + ", expected " +
            std::to_string(kPluginAbiVersion));
-    return r;
+    return false;
   }
-  const std::string name = d->name ? d->name : "";
+  return true;
+}
+
+// A name [a-z0-9_]+ and a version x.y.z.
+inline void check_descriptor_name_version(const PluginDescriptor& d, CheckResult& r) {
+  const std::string name = d.name ? d.name : "";
   if (!std::regex_match(name, std::regex("[a-z0-9_]+"))) {
     r.fail("name '" + name + "' is not [a-z0-9_]+");
   }
-  const std::string version = d->version ? d->version : "";
+  const std::string version = d.version ? d.version : "";
   if (!std::regex_match(version, std::regex("[0-9]+\\.[0-9]+\\.[0-9]+([-+].*)?"))) {
     r.fail("version '" + version + "' is not a semantic version x.y.z");
   }
+}
+}  // namespace detail
+
+// Descriptor: the ABI version first, then the kind, a name [a-z0-9_]+, a version x.y.z, the
+// factory of its kind (and only that one), schema text present.
+inline CheckResult check_descriptor(const PluginDescriptor* d) {
+  CheckResult r;
+  if (!detail::descriptor_readable(d, r)) return r;
+  detail::check_descriptor_name_version(*d, r);
   if (d->config_schema == nullptr) r.fail("config_schema is null");
   if (d->kind == PluginKind::kPrimitive) {
     if (d->make_primitive == nullptr) r.fail("primitive with a null make_primitive");

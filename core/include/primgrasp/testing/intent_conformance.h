@@ -23,22 +23,9 @@ namespace primgrasp::testing {
 // text, make_intent_scorer set and no other factory.
 inline CheckResult check_intent_scorer_descriptor(const PluginDescriptor* d) {
   CheckResult r;
-  if (d == nullptr) {
-    r.fail("descriptor is null");
-    return r;
-  }
-  if (d->abi_version != kPluginAbiVersion) {
-    r.fail("abi_version " + std::to_string(d->abi_version) + ", expected " +
-           std::to_string(kPluginAbiVersion));
-    return r;
-  }
+  if (!detail::descriptor_readable(d, r)) return r;
   if (d->kind != PluginKind::kIntentScorer) r.fail("kind is not intent_scorer");
-  const std::string name = d->name ? d->name : "";
-  if (!std::regex_match(name, std::regex("[a-z0-9_]+"))) r.fail("name '" + name + "' is not [a-z0-9_]+");
-  const std::string version = d->version ? d->version : "";
-  if (!std::regex_match(version, std::regex("[0-9]+\\.[0-9]+\\.[0-9]+([-+].*)?"))) {
-    r.fail("version '" + version + "' is not a semantic version x.y.z");
-  }
+  detail::check_descriptor_name_version(*d, r);
   if (d->config_schema == nullptr) {
     r.fail("config_schema is null");
   } else {

@@ -67,11 +67,11 @@ inline Cluster sphere(const Eigen::Vector3d& center, double r, const Sampling& o
   return ellipsoid(center, Eigen::Matrix3d::Identity(), Eigen::Vector3d::Constant(r), o);
 }
 
-// Cylinder with its caps: axis through `center` (middle of the axis segment) along `axis`.
-inline Cluster cylinder(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double r,
-                        double h, const Sampling& o = {}) {
-  std::mt19937_64 rng(o.seed);
-  Cluster c;
+namespace detail {
+// The wall and both caps of cylinder() below, drawing the noise from `rng` (callers that add
+// more surface to the same cluster go on with the same generator).
+inline void add_cylinder(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double r,
+                         double h, const Sampling& o, std::mt19937_64& rng, Cluster& c) {
   const Eigen::Vector3d a = axis.normalized();
   const Eigen::Vector3d u = a.unitOrthogonal();
   const Eigen::Vector3d v = a.cross(u);
@@ -98,6 +98,15 @@ inline Cluster cylinder(const Eigen::Vector3d& center, const Eigen::Vector3d& ax
       }
     }
   }
+}
+}  // namespace detail
+
+// Cylinder with its caps: axis through `center` (middle of the axis segment) along `axis`.
+inline Cluster cylinder(const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double r,
+                        double h, const Sampling& o = {}) {
+  std::mt19937_64 rng(o.seed);
+  Cluster c;
+  detail::add_cylinder(center, axis, r, h, o, rng, c);
   return c;
 }
 
