@@ -11,6 +11,8 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#include "primgrasp/plugin.h"
 #include <valijson/adapters/nlohmann_json_adapter.hpp>
 #include <valijson/schema.hpp>
 #include <valijson/schema_parser.hpp>
@@ -258,7 +260,8 @@ TEST_F(CliTest, PluginWithWrongAbiOrNoEntryPointIsRefused) {
                     out.string() + "'");
   expect_failure(r, 4, "pg_robot_bad_abi.so", out);
   EXPECT_NE(r.err.find("999"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("expects 2"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("expects " + std::to_string(kPluginAbiVersion)), std::string::npos)
+      << r.err;
   const fs::path entry = write("in_entry.yaml", std::string("plugin_paths: ['") + PG_BAD_PLUGIN_DIR +
                                                     "']\nrobot: no_entry\n");
   const RunResult e = run("detect '" + in.string() + "' --config '" + entry.string() + "' --output '" +

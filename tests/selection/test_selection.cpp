@@ -1,4 +1,5 @@
 // Surface variation and Delta (Sec. IV-A), band tiling and selection (Table I).
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -36,6 +37,19 @@ SelectionOptions paper_scale_options() {
   o.max_points = 1000000;  // no reduction: N = 400 assumes the 2 mm spacing
   o.neighbors = 400;
   return o;
+}
+
+// The Gaussian weight of Eq. (2): within 1e-9 (relative) of std::exp on all of [0, 1], its
+// domain, at 10^5 + 1 evenly spaced arguments (the bound is the degree-6 Taylor remainder of
+// exp(-t / 8), ~4e-11, times 8 for the three squarings, with room for rounding).
+TEST(SurfaceVariation, GaussianWeightMatchesExpOnItsDomain) {
+  double worst = 0.0;
+  for (int i = 0; i <= 100000; ++i) {
+    const double t = i / 100000.0;
+    worst = std::max(worst, std::abs(internal::exp_neg_unit(t) / std::exp(-t) - 1.0));
+  }
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_EQ(internal::exp_neg_unit(0.0), 1.0);
 }
 
 TEST(SurfaceVariation, NoiseFreePlaneHasZeroSigmaAndDeltaOne) {

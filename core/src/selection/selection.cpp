@@ -50,6 +50,14 @@ std::string describe(const std::pair<std::string, Band>& b) {
 
 }  // namespace
 
+double exp_neg_unit(double t) {
+  const double x = -0.125 * t;  // exp(-t) = exp(-t / 8)^8
+  const double e = 1.0 + x * (1.0 + x * (0.5 + x * (1.0 / 6 + x * (1.0 / 24 +
+                                                                x * (1.0 / 120 + x / 720)))));
+  const double e2 = e * e, e4 = e2 * e2;
+  return e4 * e4;
+}
+
 std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
                                            int max_points) {
   const std::size_t cap = static_cast<std::size_t>(std::max(max_points, 1));
@@ -195,7 +203,7 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     double cxx = 0, cxy = 0, cxz = 0, cyy = 0, cyz = 0, czz = 0;
     for (int j = 0; j < found; ++j) {
       const Eigen::Vector3d& q = local[static_cast<std::size_t>(j)];
-      const double xi = std::exp(-q.squaredNorm() * inv_h2);
+      const double xi = exp_neg_unit(q.squaredNorm() * inv_h2);
       const Eigen::Vector3d r = q - centroid;
       const Eigen::Vector3d w = xi * r;
       cxx += w.x() * r.x();

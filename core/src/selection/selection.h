@@ -40,6 +40,12 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& points,
 std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
                                            int max_points);
 
+// exp(-t) for t in [0, 1], the Gaussian weights of Eq. (2) (their argument d^2 / h^2 never
+// exceeds 1): exp(-t / 8) by its Taylor polynomial to degree 6 (< 5e-11 relative for
+// t / 8 <= 0.125), raised to the 8th power by three squarings: < 1e-9 relative on [0, 1]
+// (tested). Branch-free and inlinable, where std::exp was a fifth of the selection's cost.
+double exp_neg_unit(double t);
+
 // The bands of the loaded primitives must tile [0, 1]: sorted by lo, first lo == 0,
 // each lo == previous hi, last hi == 1, lo < hi. Else ConfigError naming the two plugins
 // ("bands of `sphere` [0, 0.1] and `cylinder` [0.2, 0.4] leave a gap (0.1, 0.2]").
