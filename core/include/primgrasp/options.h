@@ -62,9 +62,12 @@ struct SmoothingOptions {
   bool enabled = true;
   double search_radius = 0.02;  // m
   int polynomial_order = 2;
-  // m; > 0: one local surface per voxel of this side, fitted on the voxels' centroids, and each
-  // point projected on its voxel's surface; 0: one surface per point on all points (PCL's MLS).
+  // m; > 0: one local surface per voxel of this side, and each point projected on its voxel's
+  // surface; 0: one surface per point on all points (PCL's MLS).
   double support_spacing = 0.003;
+  // m; with support_spacing > 0, the surfaces are fitted on the centroids of voxels of this side,
+  // each weighted by its point count; 0: on the support_spacing voxels' centroids.
+  double neighbor_spacing = 0.004;
 };
 
 // Primitive selection by surface variation (Sec. IV-A).

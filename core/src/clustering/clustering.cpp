@@ -18,14 +18,15 @@ std::vector<int> workspace_points(const PointCloud& cloud, const Eigen::Matrix4d
     const Eigen::Vector3f& pf = cloud.points[i];
     if (!pf.allFinite()) continue;
     const Eigen::Vector3d p = pf.cast<double>();
-    const Eigen::Vector3d b = r * p + t;
-    if (b.x() < workspace.min.x() || b.x() > workspace.max.x() || b.y() < workspace.min.y() ||
-        b.y() > workspace.max.y()) {
-      continue;
-    }
+    // The height first: it rejects the table (most of the frame) at the cost of one dot product.
     if (plane.found) {
       const double h = plane.normal.dot(p) + plane.offset;
       if (h < workspace.min.z() || h > workspace.max.z()) continue;
+    }
+    const Eigen::Vector2d b = r.topRows<2>() * p + t.head<2>();
+    if (b.x() < workspace.min.x() || b.x() > workspace.max.x() || b.y() < workspace.min.y() ||
+        b.y() > workspace.max.y()) {
+      continue;
     }
     out.push_back(static_cast<int>(i));
   }

@@ -140,6 +140,7 @@ void apply_core(const json& j, DeploymentConfig& c) {
   c.smoothing.search_radius = sm["search_radius"].get<double>();
   c.smoothing.polynomial_order = sm["polynomial_order"].get<int>();
   c.smoothing.support_spacing = sm["support_spacing"].get<double>();
+  c.smoothing.neighbor_spacing = sm["neighbor_spacing"].get<double>();
   const json& se = j["selection"];
   c.selection.neighbors = se["neighbors"].get<int>();
   c.selection.flat_threshold = se["flat_threshold"].get<double>();

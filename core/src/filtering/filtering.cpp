@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <utility>
 
 #include <Eigen/Eigenvalues>
 
@@ -9,7 +11,6 @@
 
 namespace primgrasp::internal {
 namespace {
-
 
 // pcl::RadiusOutlierRemoval's rule on a dense cloud: a point is kept when its min_neighbors + 1
 // nearest points (itself included) all lie within radius.
@@ -38,19 +39,61 @@ struct LocalSurface {
   CoeffVector c;       // basis 1, v, v^2, .., u, u v, .., u^order; empty: plane only
 };
 
-// False when there are fewer than 3 neighbours (PCL drops such points).
-bool fit_local_surface(const Eigen::Vector3d& query, const std::vector<int>& nn,
-                       const PointGrid& support, double radius, int order, LocalSurface& s) {
-  const std::size_t k = nn.size();
-  if (k < 3) return false;
-  Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
-  for (int j : nn) centroid += support.point(static_cast<std::size_t>(j)).cast<double>();
-  centroid /= static_cast<double>(k);
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int j : nn) {
-    const Eigen::Vector3d d = support.point(static_cast<std::size_t>(j)).cast<double>() - centroid;
-    cov.noalias() += d * d.transpose();
+// The neighbours of one query point, relative to it (p - q in double), one array per axis.
+struct Neighbourhood {
+  std::vector<double> x, y, z, m;  // m: mass (points the support point stands for)
+  std::size_t size = 0;
+  // Mass-weighted sums of 1, x, y, z, xx, xy, xz, yy, yz, zz, taken while gathering.
+  double sum[10] = {};
+  void clear() { size = 0; }
+  void reserve(std::size_t n) {
+    if (x.size() < n) {
+      x.resize(n);
+      y.resize(n);
+      z.resize(n);
+      m.resize(n);
+    }
   }
+};
+
+// exp(x) for x <= 0 to a relative error below 1e-8 for x >= -1.5 (every Gaussian weight of a
+// 2 r neighbourhood): exp(x / 16)^16, the inner exp by its degree-6 Taylor polynomial. No
+// branch, no call: the weight loop stays in registers.
+inline double exp_nonpositive(double x) {
+  const double y = x * (1.0 / 16.0);
+  double p = 1.0 + y * (1.0 + y * (1.0 / 2 + y * (1.0 / 6 + y * (1.0 / 24 + y * (1.0 / 120 + y * (1.0 / 720))))));
+  p *= p;
+  p *= p;
+  p *= p;
+  p *= p;
+  return p;
+}
+
+// Each neighbour counts with its mass (the points it stands for; 1 in stock mode, where this is
+// PCL's fit) in the centroid, the covariance and the polynomial's weights.
+// False when there are fewer than 3 neighbours (PCL drops such points).
+bool fit_local_surface(const Eigen::Vector3d& query, const Neighbourhood& nb, double radius,
+                       int order, LocalSurface& s) {
+  const std::size_t k = nb.size;
+  if (k < 3) return false;
+  const double* xs = nb.x.data();
+  const double* ys = nb.y.data();
+  const double* zs = nb.z.data();
+  const double* ms = nb.m.data();
+  // Weighted centroid and covariance from the sums over the offsets from the query (all within
+  // radius, so the shifted sums lose nothing that matters in double).
+  const double sm = nb.sum[0], sx = nb.sum[1], sy = nb.sum[2], sz = nb.sum[3], sxx = nb.sum[4],
+               sxy = nb.sum[5], sxz = nb.sum[6], syy = nb.sum[7], syz = nb.sum[8],
+               szz = nb.sum[9];
+  const double inv_k = 1.0 / sm;
+  const Eigen::Vector3d c(sx * inv_k, sy * inv_k, sz * inv_k);  // centroid - query
+  Eigen::Matrix3d cov;
+  cov(0, 0) = sxx - sx * c.x();
+  cov(1, 1) = syy - sy * c.y();
+  cov(2, 2) = szz - sz * c.z();
+  cov(0, 1) = cov(1, 0) = sxy - sx * c.y();
+  cov(0, 2) = cov(2, 0) = sxz - sx * c.z();
+  cov(1, 2) = cov(2, 1) = syz - sy * c.z();
   s.c.resize(0);
   const double scale = cov.cwiseAbs().maxCoeff();
   if (!(scale > 0.0) || !std::isfinite(scale)) {  // all neighbours coincide
@@ -62,29 +105,62 @@ bool fit_local_surface(const Eigen::Vector3d& query, const std::vector<int>& nn,
   }
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es;
   es.computeDirect(cov / scale);
-  s.normal = es.eigenvectors().col(0);
-  s.origin = query - (query - centroid).dot(s.normal) * s.normal;
-  s.v_axis = s.normal.unitOrthogonal();
-  s.u_axis = s.normal.cross(s.v_axis);
+  const Eigen::Vector3d n = es.eigenvectors().col(0);
+  const double h = c.dot(n);  // the query's height below the plane: origin = query + h n
+  s.normal = n;
+  s.origin = query + h * n;
+  s.v_axis = n.unitOrthogonal();
+  s.u_axis = n.cross(s.v_axis);
   const int nr_coeff = (order + 1) * (order + 2) / 2;
   if (order <= 1 || static_cast<int>(k) < nr_coeff) return true;
 
   const double inv_r2 = 1.0 / (radius * radius);
-  if (order == 2) {  // the default: fixed-size 6x6 normal equations
-    Eigen::Matrix<double, 6, 6> normal_matrix = Eigen::Matrix<double, 6, 6>::Zero();
-    Eigen::Matrix<double, 6, 1> rhs = Eigen::Matrix<double, 6, 1>::Zero();
-    for (int j : nn) {
-      const Eigen::Vector3d d =
-          support.point(static_cast<std::size_t>(j)).cast<double>() - s.origin;
-      const double w = std::exp(-d.squaredNorm() * inv_r2);
-      const double u = d.dot(s.u_axis), v = d.dot(s.v_axis), f = d.dot(s.normal);
-      Eigen::Matrix<double, 6, 1> basis;
-      basis << 1.0, v, v * v, u, u * v, u * u;
-      const Eigen::Matrix<double, 6, 1> weighted = w * basis;
-      normal_matrix.noalias() += weighted * basis.transpose();  // fixed size: inlined
-      rhs.noalias() += f * weighted;
+  const Eigen::Vector3d ua = s.u_axis, va = s.v_axis;
+  if (order == 2) {
+    // The default. The 6x6 normal matrix of the basis (1, v, v^2, u, uv, u^2) has only 15
+    // distinct entries, the weighted moments u^a v^b (a + b <= 4); with the 6 right-hand sides
+    // that is 21 sums per neighbour instead of 42.
+    double acc[21] = {};
+    for (std::size_t j = 0; j < k; ++j) {
+      const double x = xs[j], y = ys[j], z = zs[j];
+      const double u = x * ua.x() + y * ua.y() + z * ua.z();
+      const double v = x * va.x() + y * va.y() + z * va.z();
+      const double f = x * n.x() + y * n.y() + z * n.z() - h;
+      const double w = ms[j] * exp_nonpositive(-(u * u + v * v + f * f) * inv_r2);
+      const double wv = w * v, wvv = wv * v, wu = w * u, wuu = wu * u, wuv = wu * v;
+      const double wvvv = wvv * v, wuvv = wuv * v, wuuv = wuu * v, wuuu = wuu * u;
+      acc[0] += w;  // 0..4: v^0..v^4
+      acc[1] += wv;
+      acc[2] += wvv;
+      acc[3] += wvvv;
+      acc[4] += wvvv * v;
+      acc[5] += wu;  // 5..8: u v^0..3
+      acc[6] += wuv;
+      acc[7] += wuvv;
+      acc[8] += wuvv * v;
+      acc[9] += wuu;  // 9..11: u^2 v^0..2
+      acc[10] += wuuv;
+      acc[11] += wuuv * v;
+      acc[12] += wuuu;  // 12..14: u^3, u^3 v, u^4
+      acc[13] += wuuu * v;
+      acc[14] += wuuu * u;
+      acc[15] += w * f;  // 15..20: the right-hand sides
+      acc[16] += wv * f;
+      acc[17] += wvv * f;
+      acc[18] += wu * f;
+      acc[19] += wuv * f;
+      acc[20] += wuu * f;
     }
-    s.c = normal_matrix.llt().solve(rhs);
+    Eigen::Matrix<double, 6, 6> m;
+    // Basis index: 0:1 1:v 2:v^2 3:u 4:uv 5:u^2.
+    m << acc[0], acc[1], acc[2], acc[5], acc[6], acc[9],
+         acc[1], acc[2], acc[3], acc[6], acc[7], acc[10],
+         acc[2], acc[3], acc[4], acc[7], acc[8], acc[11],
+         acc[5], acc[6], acc[7], acc[9], acc[10], acc[12],
+         acc[6], acc[7], acc[8], acc[10], acc[11], acc[13],
+         acc[9], acc[10], acc[11], acc[12], acc[13], acc[14];
+    const Eigen::Matrix<double, 6, 1> rhs(acc[15], acc[16], acc[17], acc[18], acc[19], acc[20]);
+    s.c = m.llt().solve(rhs);
     if (!std::isfinite(s.c[0])) s.c.resize(0);  // PCL: the plane projection
     return true;
   }
@@ -92,10 +168,10 @@ bool fit_local_surface(const Eigen::Vector3d& query, const std::vector<int>& nn,
   Matrix normal_matrix = Matrix::Zero(nr_coeff, nr_coeff);
   CoeffVector rhs = CoeffVector::Zero(nr_coeff);
   CoeffVector basis(nr_coeff);
-  for (int j : nn) {
-    const Eigen::Vector3d d = support.point(static_cast<std::size_t>(j)).cast<double>() - s.origin;
-    const double w = std::exp(-d.squaredNorm() * inv_r2);
-    const double u = d.dot(s.u_axis), v = d.dot(s.v_axis), f = d.dot(s.normal);
+  for (std::size_t j = 0; j < k; ++j) {
+    const Eigen::Vector3d d(xs[j], ys[j], zs[j]);
+    const double u = d.dot(ua), v = d.dot(va), f = d.dot(n) - h;
+    const double w = ms[j] * exp_nonpositive(-(u * u + v * v + f * f) * inv_r2);
     int b = 0;
     double u_pow = 1.0;
     for (int ui = 0; ui <= order; ++ui) {
@@ -147,13 +223,131 @@ struct FilterScratch {
   std::vector<float> xyz;       // the cluster's points as floats (PCL's PointXYZ precision)
   std::vector<float> kept_xyz;  // the points left after outlier removal
   std::vector<int> kept;        // their positions in `points`
-  std::vector<float> support_xyz;  // one point per voxel when smoothing.support_spacing > 0
-  std::vector<int> neighbours;
-  PointGrid grid;    // over the MLS support points
-  PointGrid voxels;  // the kept points by support voxel
-  std::vector<LocalSurface> surfaces;
+  // With support_spacing > 0: the sites (one per voxel, its centroid) and their point counts,
+  // and the same for the neighbour voxels of neighbor_spacing.
+  std::vector<float> support_xyz, nb_xyz;
+  std::vector<double> mass, nb_mass;
+  PointGrid voxels, nb_voxels;  // the kept points by site voxel / neighbour voxel
+  PointGrid grid;               // over the points the surfaces are fitted on
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> site_order;  // sites by grid cell
+  std::vector<float> cand;          // one group's candidate neighbours, x y z
+  std::vector<double> cand_mass;    // and their masses
+  Neighbourhood neighbours;
+  std::vector<LocalSurface> surfaces;  // per site
   std::vector<char> surface_ok;
 };
+
+// The centroid of the points of every voxel of side `spacing` and its point count; `voxels`
+// keeps each point's voxel.
+void voxel_centroids(const std::vector<float>& xyz, std::size_t n, double spacing,
+                     PointGrid& voxels, std::vector<float>& centroids, std::vector<double>& mass) {
+  voxels.build(xyz.data(), n, 3, spacing);
+  const std::size_t cells = voxels.num_cells();
+  centroids.resize(3 * cells);
+  mass.resize(cells);
+  for (std::uint32_t c = 0; c < cells; ++c) {
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (const int* it = voxels.cell_begin(c); it != voxels.cell_end(c); ++it) {
+      sum += voxels.point(static_cast<std::size_t>(*it)).cast<double>();
+    }
+    const double count = static_cast<double>(voxels.cell_end(c) - voxels.cell_begin(c));
+    sum /= count;
+    for (int k = 0; k < 3; ++k) centroids[3 * c + k] = static_cast<float>(sum[k]);
+    mass[c] = count;
+  }
+}
+
+// One local surface per site, on the support points within `radius` of it, each weighted by its
+// mass. Sites are taken in groups that fall in the same cell of the support grid: the support
+// points of the cells within reach are gathered once per group into one contiguous array, and
+// each site keeps those within radius (the float test of a radius search, so the neighbour
+// sets are exact).
+void fit_all(FilterScratch& s, const float* site_xyz, std::size_t num_sites,
+             const float* support_xyz, const double* mass, std::size_t num_support,
+             const SmoothingOptions& smoothing) {
+  const double radius = smoothing.search_radius;
+  s.grid.build(support_xyz, num_support, 3, radius);
+  s.surfaces.resize(num_sites);
+  s.surface_ok.assign(num_sites, 0);
+  const PointGrid& g = s.grid;
+  const float r2 = static_cast<float>(radius * radius);
+  const int reach = static_cast<int>(std::ceil(radius / g.cell()));
+  // Sites by the cell they fall in (coordinates shifted so that they pack non-negative).
+  s.site_order.resize(num_sites);
+  for (std::size_t i = 0; i < num_sites; ++i) {
+    const Eigen::Vector3i c =
+        g.coords(Eigen::Map<const Eigen::Vector3f>(site_xyz + 3 * i)) + Eigen::Vector3i::Constant(4);
+    const std::uint64_t key = static_cast<std::uint64_t>(c.x()) |
+                              (static_cast<std::uint64_t>(c.y()) << 21) |
+                              (static_cast<std::uint64_t>(c.z()) << 42);
+    s.site_order[i] = {key, static_cast<std::uint32_t>(i)};
+  }
+  std::sort(s.site_order.begin(), s.site_order.end());
+  Neighbourhood& nb = s.neighbours;
+  for (std::size_t first = 0; first < num_sites;) {
+    std::size_t last = first + 1;
+    while (last < num_sites && s.site_order[last].first == s.site_order[first].first) ++last;
+    const Eigen::Vector3i cc =
+        g.coords(Eigen::Map<const Eigen::Vector3f>(site_xyz + 3 * s.site_order[first].second));
+    s.cand.clear();
+    s.cand_mass.clear();
+    for (int dx = -reach; dx <= reach; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dz = -reach; dz <= reach; ++dz) {
+          const long cell = g.find_cell(cc + Eigen::Vector3i(dx, dy, dz));
+          if (cell < 0) continue;
+          for (const int* it = g.cell_begin(static_cast<std::uint32_t>(cell)),
+                          *end = g.cell_end(static_cast<std::uint32_t>(cell));
+               it != end; ++it) {
+            const float* p = support_xyz + 3 * static_cast<std::size_t>(*it);
+            s.cand.insert(s.cand.end(), p, p + 3);
+            s.cand_mass.push_back(mass != nullptr ? mass[*it] : 1.0);
+          }
+        }
+      }
+    }
+    const std::size_t nc = s.cand_mass.size();
+    nb.reserve(nc);
+    const float* cand = s.cand.data();
+    for (std::size_t o = first; o < last; ++o) {
+      const std::size_t i = s.site_order[o].second;
+      const float qx = site_xyz[3 * i], qy = site_xyz[3 * i + 1], qz = site_xyz[3 * i + 2];
+      std::size_t k = 0;
+      double sm = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
+      for (std::size_t j = 0; j < nc; ++j) {
+        const float px = cand[3 * j], py = cand[3 * j + 1], pz = cand[3 * j + 2];
+        const float ex = px - qx, ey = py - qy, ez = pz - qz;
+        if (ex * ex + ey * ey + ez * ez <= r2) {
+          const double x = static_cast<double>(px) - static_cast<double>(qx);
+          const double y = static_cast<double>(py) - static_cast<double>(qy);
+          const double z = static_cast<double>(pz) - static_cast<double>(qz);
+          const double w = s.cand_mass[j], wx = w * x, wy = w * y;
+          nb.x[k] = x;
+          nb.y[k] = y;
+          nb.z[k] = z;
+          nb.m[k] = w;
+          sm += w;
+          sx += wx;
+          sy += wy;
+          sz += w * z;
+          sxx += wx * x;
+          sxy += wx * y;
+          sxz += wx * z;
+          syy += wy * y;
+          syz += wy * z;
+          szz += w * z * z;
+          ++k;
+        }
+      }
+      nb.size = k;
+      const double sums[10] = {sm, sx, sy, sz, sxx, sxy, sxz, syy, syz, szz};
+      std::copy(sums, sums + 10, nb.sum);
+      const Eigen::Vector3d q(qx, qy, qz);
+      s.surface_ok[i] = fit_local_surface(q, nb, radius, smoothing.polynomial_order, s.surfaces[i]);
+    }
+    first = last;
+  }
+}
 
 }  // namespace
 
@@ -195,41 +389,27 @@ FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
   for (std::size_t i = 0; i < m; ++i) {
     for (int k = 0; k < 3; ++k) s.kept_xyz[3 * i + k] = s.xyz[3 * s.kept[i] + k];
   }
-  // Support: the kept points themselves, or with support_spacing > 0 one point per voxel of that
-  // side (the centroid of the voxel's points). One local surface is fitted per support point
-  // (its neighbours among the support points), and every kept point is projected on the surface
-  // of its own voxel (docs/segmentation.md). Without spacing each point has its own surface and
-  // the result is PCL's MovingLeastSquares (SIMPLE projection, no upsampling).
+  // Without support_spacing every kept point is a site with its own surface, fitted on all the
+  // kept points: PCL's MovingLeastSquares (SIMPLE projection, no upsampling). With it, the sites
+  // are the centroids of the kept points per voxel of that side, each kept point is projected on
+  // its voxel's surface, and the surfaces are fitted on the centroids per voxel of
+  // neighbor_spacing (0: the sites themselves), each weighted by its point count
+  // (docs/segmentation.md).
   const bool reduced = smoothing.support_spacing > 0.0;
   const int order = smoothing.polynomial_order;
-  const std::vector<float>* support_xyz = &s.kept_xyz;
-  if (reduced) {
-    s.voxels.build(s.kept_xyz.data(), m, 3, smoothing.support_spacing);
-    const std::size_t cells = s.voxels.num_cells();
-    s.support_xyz.assign(3 * cells, 0.0f);
-    for (std::uint32_t c = 0; c < cells; ++c) {
-      Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-      for (const int* it = s.voxels.cell_begin(c); it != s.voxels.cell_end(c); ++it) {
-        sum += s.voxels.point(static_cast<std::size_t>(*it)).cast<double>();
-      }
-      sum /= static_cast<double>(s.voxels.cell_end(c) - s.voxels.cell_begin(c));
-      for (int k = 0; k < 3; ++k) s.support_xyz[3 * c + k] = static_cast<float>(sum[k]);
+  if (!reduced) {
+    fit_all(s, s.kept_xyz.data(), m, s.kept_xyz.data(), nullptr, m, smoothing);
+  } else {
+    voxel_centroids(s.kept_xyz, m, smoothing.support_spacing, s.voxels, s.support_xyz, s.mass);
+    const std::size_t sites = s.mass.size();
+    if (smoothing.neighbor_spacing > 0.0) {
+      voxel_centroids(s.kept_xyz, m, smoothing.neighbor_spacing, s.nb_voxels, s.nb_xyz, s.nb_mass);
+      fit_all(s, s.support_xyz.data(), sites, s.nb_xyz.data(), s.nb_mass.data(),
+              s.nb_mass.size(), smoothing);
+    } else {
+      fit_all(s, s.support_xyz.data(), sites, s.support_xyz.data(), s.mass.data(), sites,
+              smoothing);
     }
-    support_xyz = &s.support_xyz;
-  }
-  const std::size_t num_support = support_xyz->size() / 3;
-  s.grid.build(support_xyz->data(), num_support, 3, smoothing.search_radius);
-  s.surfaces.resize(num_support);
-  s.surface_ok.assign(num_support, 0);
-  for (std::size_t i = 0; i < num_support; ++i) {
-    const Eigen::Vector3f q = s.grid.point(i);
-    s.neighbours.clear();
-    s.grid.for_each_within(q, smoothing.search_radius, [&](int j, float) {
-      s.neighbours.push_back(j);
-      return true;
-    });
-    s.surface_ok[i] = fit_local_surface(q.cast<double>(), s.neighbours, s.grid,
-                                        smoothing.search_radius, order, s.surfaces[i]);
   }
   out.points.reserve(m);
   out.normals.reserve(m);

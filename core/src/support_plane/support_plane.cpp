@@ -16,43 +16,64 @@ struct PlaneScratch {
   std::vector<int> inliers;  // input indices
 };
 
+// Sums of the points relative to a reference point, for their mean and covariance in one pass.
+struct Moments {
+  Eigen::Vector3d ref = Eigen::Vector3d::Zero();
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  Eigen::Matrix3d sum2 = Eigen::Matrix3d::Zero();
+  std::size_t n = 0;
+  void add(const Eigen::Vector3f& p) {
+    if (n == 0) ref = p.cast<double>();
+    const Eigen::Vector3d d = p.cast<double>() - ref;
+    sum += d;
+    sum2.noalias() += d * d.transpose();
+    ++n;
+  }
+  Eigen::Vector3d mean() const { return ref + sum / static_cast<double>(n); }
+  Eigen::Matrix3d covariance() const {  // unnormalized, as the scatter matrix of the points
+    return sum2 - sum * sum.transpose() / static_cast<double>(n);
+  }
+};
+
+// Extent of the inliers along their principal axes in the plane: the axes from the scatter
+// matrix projected on the plane (P C P, P = I - n n^T), then one pass for the bounds.
 PlaneExtent in_plane_extent(const PointCloud& cloud, const std::vector<int>& idx,
-                            const Eigen::Vector3d& normal) {
+                            const Moments& m, const Eigen::Vector3d& normal) {
   PlaneExtent e;
   if (idx.size() < 3) return e;
-  // Principal axes of the inliers projected on the plane.
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int i : idx) mean += cloud.points[i].cast<double>();
-  mean /= static_cast<double>(idx.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i : idx) {
-    Eigen::Vector3d d = cloud.points[i].cast<double>() - mean;
-    d -= d.dot(normal) * normal;
-    cov.noalias() += d * d.transpose();
-  }
+  const Eigen::Vector3d mean = m.mean();
+  const Eigen::Matrix3d p = Eigen::Matrix3d::Identity() - normal * normal.transpose();
+  const Eigen::Matrix3d cov = p * m.covariance() * p;
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
   const Eigen::Vector3d a = es.eigenvectors().col(2);  // largest
   const Eigen::Vector3d b = normal.cross(a).normalized();
   double amin = std::numeric_limits<double>::max(), amax = -amin, bmin = amin, bmax = -amin;
   for (int i : idx) {
     const Eigen::Vector3d d = cloud.points[i].cast<double>() - mean;
-    amin = std::min(amin, d.dot(a));
-    amax = std::max(amax, d.dot(a));
-    bmin = std::min(bmin, d.dot(b));
-    bmax = std::max(bmax, d.dot(b));
+    const double da = d.dot(a), db = d.dot(b);
+    amin = std::min(amin, da);
+    amax = std::max(amax, da);
+    bmin = std::min(bmin, db);
+    bmax = std::max(bmax, db);
   }
   e.longer = std::max(amax - amin, bmax - bmin);
   e.shorter = std::min(amax - amin, bmax - bmin);
   return e;
 }
 
-// Points of `from` within `threshold` of the plane n . p + d = 0, into `out`.
+// Points of `from` within `threshold` of the plane n . p + d = 0: into `out` when given, and
+// their moments.
 void select_within(const PointCloud& cloud, const std::vector<int>& from,
-                   const Eigen::Vector4f& plane, float threshold, std::vector<int>& out) {
-  out.clear();
+                   const Eigen::Vector4f& plane, float threshold, std::vector<int>* out,
+                   Moments& m) {
+  if (out != nullptr) out->clear();
+  m = Moments{};
   for (int i : from) {
     const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
-    if (std::abs(plane.head<3>().dot(p) + plane[3]) < threshold) out.push_back(i);
+    if (std::abs(plane.head<3>().dot(p) + plane[3]) < threshold) {
+      if (out != nullptr) out->push_back(i);
+      m.add(p);
+    }
   }
 }
 
@@ -68,20 +89,11 @@ std::size_t count_within(const PointCloud& cloud, const std::vector<int>& from,
 
 // Least-squares plane of the points (the PCA of pcl::SampleConsensusModelPlane's
 // optimizeModelCoefficients): through their centroid, normal along the smallest eigenvector.
-bool fit_plane(const PointCloud& cloud, const std::vector<int>& idx, Eigen::Vector3d& n,
-               double& d) {
-  if (idx.size() < 3) return false;
-  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
-  for (int i : idx) mean += cloud.points[static_cast<std::size_t>(i)].cast<double>();
-  mean /= static_cast<double>(idx.size());
-  Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
-  for (int i : idx) {
-    const Eigen::Vector3d e = cloud.points[static_cast<std::size_t>(i)].cast<double>() - mean;
-    cov.noalias() += e * e.transpose();
-  }
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(cov);
+bool fit_plane(const Moments& m, Eigen::Vector3d& n, double& d) {
+  if (m.n < 3) return false;
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(m.covariance());
   n = es.eigenvectors().col(0);
-  d = -n.dot(mean);
+  d = -n.dot(m.mean());
   return n.allFinite() && std::isfinite(d);
 }
 
@@ -152,16 +164,18 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud,
     r.reason = "RANSAC found no plane";
     return r;
   }
-  // Least-squares refinement on all inliers (PCA), then the inliers again with the refined plane.
-  select_within(cloud, s.finite, best, threshold, s.inliers);
+  // Least-squares refinement on all inliers (PCA), then the inliers again with the refined plane
+  // (their moments give the in-plane axes of the extent check).
+  Moments moments;
+  select_within(cloud, s.finite, best, threshold, nullptr, moments);
   Eigen::Vector3d n;
   double d = 0.0;
-  if (!fit_plane(cloud, s.inliers, n, d)) {
+  if (!fit_plane(moments, n, d)) {
     r.reason = "degenerate plane fit";
     return r;
   }
   select_within(cloud, s.finite, Eigen::Vector4f(n.x(), n.y(), n.z(), d).cast<float>(), threshold,
-                s.inliers);
+                &s.inliers, moments);
   const double norm = n.norm();
   if (!(norm > 0.0) || !std::isfinite(d)) {
     r.reason = "degenerate plane fit";
@@ -174,7 +188,7 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud,
     d = -d;
   }
   r.candidate_inliers = s.inliers.size();
-  r.extent = in_plane_extent(cloud, s.inliers, n);
+  r.extent = in_plane_extent(cloud, s.inliers, moments, n);
   if (static_cast<int>(s.inliers.size()) < options.min_inliers) {
     r.reason = "largest plane has " + std::to_string(s.inliers.size()) + " inliers, fewer than " +
                std::to_string(options.min_inliers);
