@@ -14,24 +14,32 @@ struct PlaneScratch {
   std::vector<int> finite;   // input indices of the finite points
   std::vector<int> sample;   // input indices RANSAC scores its hypotheses on
   std::vector<int> inliers;  // input indices
+  std::vector<float> sx, sy, sz;  // the scored points' coordinates, one array per axis
 };
 
 // Sums of the points relative to a reference point, for their mean and covariance in one pass.
 struct Moments {
   Eigen::Vector3d ref = Eigen::Vector3d::Zero();
   Eigen::Vector3d sum = Eigen::Vector3d::Zero();
-  Eigen::Matrix3d sum2 = Eigen::Matrix3d::Zero();
+  double xx = 0, xy = 0, xz = 0, yy = 0, yz = 0, zz = 0;  // the scatter's upper triangle
   std::size_t n = 0;
   void add(const Eigen::Vector3f& p) {
     if (n == 0) ref = p.cast<double>();
-    const Eigen::Vector3d d = p.cast<double>() - ref;
-    sum += d;
-    sum2.noalias() += d * d.transpose();
+    const double x = p.x() - ref.x(), y = p.y() - ref.y(), z = p.z() - ref.z();
+    sum += Eigen::Vector3d(x, y, z);
+    xx += x * x;
+    xy += x * y;
+    xz += x * z;
+    yy += y * y;
+    yz += y * z;
+    zz += z * z;
     ++n;
   }
   Eigen::Vector3d mean() const { return ref + sum / static_cast<double>(n); }
   Eigen::Matrix3d covariance() const {  // unnormalized, as the scatter matrix of the points
-    return sum2 - sum * sum.transpose() / static_cast<double>(n);
+    Eigen::Matrix3d s2;
+    s2 << xx, xy, xz, xy, yy, yz, xz, yz, zz;
+    return s2 - sum * sum.transpose() / static_cast<double>(n);
   }
 };
 
@@ -77,12 +85,15 @@ void select_within(const PointCloud& cloud, const std::vector<int>& from,
   }
 }
 
-std::size_t count_within(const PointCloud& cloud, const std::vector<int>& from,
-                         const Eigen::Vector4f& plane, float threshold) {
+// Points (one array per axis, contiguous: the loop vectorizes) within `threshold` of the plane.
+std::size_t count_within(const std::vector<float>& xs, const std::vector<float>& ys,
+                         const std::vector<float>& zs, const Eigen::Vector4f& plane,
+                         float threshold) {
+  const float a = plane[0], b = plane[1], c = plane[2], d = plane[3];
+  const std::size_t m = xs.size();
   std::size_t n = 0;
-  for (int i : from) {
-    const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
-    n += std::abs(plane.head<3>().dot(p) + plane[3]) < threshold ? 1 : 0;
+  for (std::size_t i = 0; i < m; ++i) {
+    n += std::abs(a * xs[i] + b * ys[i] + c * zs[i] + d) < threshold ? 1 : 0;
   }
   return n;
 }
@@ -125,6 +136,15 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud,
     scored = &s.sample;
   }
   const std::vector<int>& pts = *scored;
+  s.sx.resize(pts.size());
+  s.sy.resize(pts.size());
+  s.sz.resize(pts.size());
+  for (std::size_t k = 0; k < pts.size(); ++k) {
+    const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(pts[k])];
+    s.sx[k] = p.x();
+    s.sy[k] = p.y();
+    s.sz[k] = p.z();
+  }
   const float threshold = static_cast<float>(options.distance_threshold);
 
   // RANSAC (Fischler & Bolles) with PCL's adaptive stopping: after the best hypothesis with
@@ -150,7 +170,7 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud,
     }
     n /= len;
     const Eigen::Vector4f plane(n.x(), n.y(), n.z(), -n.dot(p0));
-    const std::size_t count = count_within(cloud, pts, plane, threshold);
+    const std::size_t count = count_within(s.sx, s.sy, s.sz, plane, threshold);
     ++iterations;
     if (count > best_count) {
       best_count = count;
