@@ -45,7 +45,6 @@ struct Neighbourhood {
   std::size_t size = 0;
   // Mass-weighted sums of 1, x, y, z, xx, xy, xz, yy, yz, zz, taken while gathering.
   double sum[10] = {};
-  void clear() { size = 0; }
   void reserve(std::size_t n) {
     if (x.size() < n) {
       x.resize(n);
@@ -56,9 +55,9 @@ struct Neighbourhood {
   }
 };
 
-// exp(x) for x <= 0 to a relative error below 1e-8 for x >= -1.5 (every Gaussian weight of a
-// 2 r neighbourhood): exp(x / 16)^16, the inner exp by its degree-6 Taylor polynomial. No
-// branch, no call: the weight loop stays in registers.
+// exp(x) for x <= 0 as exp(x / 16)^16, the inner exp by its degree-6 Taylor polynomial:
+// relative error below 1e-8 for x >= -1.5 (a neighbour within the radius of a query at most
+// 0.2 r off its plane), below 1e-6 down to x = -4. No branch, no call.
 inline double exp_nonpositive(double x) {
   const double y = x * (1.0 / 16.0);
   double p = 1.0 + y * (1.0 + y * (1.0 / 2 + y * (1.0 / 6 + y * (1.0 / 24 + y * (1.0 / 120 + y * (1.0 / 720))))));
