@@ -260,7 +260,7 @@ TEST_F(CliTest, PluginWithWrongAbiOrNoEntryPointIsRefused) {
                     out.string() + "'");
   expect_failure(r, 4, "pg_robot_bad_abi.so", out);
   EXPECT_NE(r.err.find("999"), std::string::npos) << r.err;
-  EXPECT_NE(r.err.find("expects " + std::to_string(kPluginAbiVersion)), std::string::npos)
+  EXPECT_NE(r.err.find("expects " + std::to_string(primgrasp::kPluginAbiVersion)), std::string::npos)
       << r.err;
   const fs::path entry = write("in_entry.yaml", std::string("plugin_paths: ['") + PG_BAD_PLUGIN_DIR +
                                                     "']\nrobot: no_entry\n");
