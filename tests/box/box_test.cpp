@@ -272,6 +272,30 @@ TEST_P(BoxViews, Deterministic) {
   EXPECT_EQ(a.model.rmse, b.model.rmse);
 }
 
+// The point budget (plane.max_points, default 2000) against every point: RANSAC then sees a
+// subsample, but the least squares and the inliers use every point, so the same faces come out
+// (normals within 1 degree, centroids within 2 mm, as another seed gives). CGAL's box, whose
+// rotation is searched on the subsample, is not the same box (the tightest boxes of a 2.5D
+// view are not unique: OrientedBoxIsTight), but as tight: its volume within 5% of the
+// all-points box's (CGAL's approximate optimum, as there).
+TEST_P(BoxViews, PointBudgetKeepsTheFaces) {
+  const Scene s = make_scene(GetParam());
+  const auto all_points = make_box({{"plane", {{"max_points", 0}}}});
+  const FitResult a = box_->fit(s.cluster, {7});
+  const FitResult b = all_points->fit(s.cluster, {7});
+  ASSERT_TRUE(a.status.ok()) << a.status.message;
+  ASSERT_TRUE(b.status.ok()) << b.status.message;
+  const std::vector<Eigen::Vector3d> na = plane_normals(a.model), nb = plane_normals(b.model);
+  ASSERT_EQ(na.size(), nb.size());
+  for (std::size_t i = 0; i < na.size(); ++i) {
+    const std::string c = "plane_" + std::to_string(i) + "_centroid";
+    EXPECT_LE(angle(na[i], nb[i]) / kDeg, 1.0) << i;
+    EXPECT_LE((a.model.vec3(c) - b.model.vec3(c)).norm(), 0.002) << i;
+  }
+  const double va = a.model.vec3("obb_extents").prod(), vb = b.model.vec3("obb_extents").prod();
+  EXPECT_NEAR(va, vb, 0.05 * vb);
+}
+
 // Another seed draws other RANSAC samples but, after the least-squares refinement, the same
 // faces: the same number of planes, normals within 1 degree, centroids within 2 mm.
 TEST_P(BoxViews, SeedOnlyChangesTheSamples) {
@@ -473,6 +497,8 @@ TEST(BoxConfig, DefaultsSchemaAndErrors) {
   EXPECT_THROW(make_box({{"direction_tolerance_deg", 50}}), ConfigError);
   EXPECT_THROW(make_box({{"plane", {{"distance_threshold", -1}}}}), ConfigError);
   EXPECT_THROW(make_box({{"plane", {{"max_iterations", 2.5}}}}), ConfigError);
+  EXPECT_THROW(make_box({{"plane", {{"max_points", -1}}}}), ConfigError);
+  EXPECT_NO_THROW(make_box({{"plane", {{"max_points", 0}}}}));  // 0: every point
   EXPECT_THROW(make_box({{"plane", {{"threshold", 0.01}}}}), ConfigError);
   EXPECT_THROW(make_box({{"radius", 1}}), ConfigError);
   try {

@@ -408,6 +408,41 @@ TEST_F(CylinderTest, Deterministic) {
   EXPECT_NEAR(scalar_param(d.model, "radius"), scalar_param(a.model, "radius"), 0.001);
 }
 
+// The point budget (ransac.max_points, default 2000): on a mug sampled at 1 mm (~12000 points)
+// the budgeted fit agrees with the fit on every point far inside the brief's tolerances against
+// the truth (radius 0.5 mm, axis 1 deg, height 2 mm, handle 5 deg), and its final inliers are
+// counted over the whole cluster (more than the budget, within 2% of the all-points fit's).
+TEST_F(CylinderTest, PointBudgetKeepsTheFit) {
+  SampleOptions o;
+  o.spacing = 0.001;
+  o.noise = 0.001;
+  o.seed = 5;
+  HandleSpec h;
+  h.enabled = true;
+  h.direction = yaw_rotation(30 * kDeg) * Eigen::Vector3d::UnitX();
+  const Cluster c = sample_cylinder({0.0, 0.0, 0.05}, Eigen::Vector3d::UnitZ(), 0.04, 0.10, o, h);
+  ASSERT_GT(c.points.size(), 8000u);
+  const auto all_points = make_cylinder({{"ransac", {{"max_points", 0}}}});
+  const FitResult budget = cylinder->fit(c, context);
+  const FitResult full = all_points->fit(c, context);
+  ASSERT_TRUE(budget.status.ok()) << budget.status.message;
+  ASSERT_TRUE(full.status.ok()) << full.status.message;
+  const PrimitiveModel& b = budget.model;
+  const PrimitiveModel& f = full.model;
+  EXPECT_NEAR(scalar_param(b, "radius"), scalar_param(f, "radius"), 0.0005);
+  EXPECT_LE(line_angle_deg(vec3_param(b, "axis"), vec3_param(f, "axis")), 1.0);
+  EXPECT_NEAR(scalar_param(b, "height"), scalar_param(f, "height"), 0.002);
+  ASSERT_EQ(scalar_param(b, "protrusion"), 1.0);
+  ASSERT_EQ(scalar_param(f, "protrusion"), 1.0);
+  EXPECT_LE(angle_deg(vec3_param(b, "protrusion_direction"), vec3_param(f, "protrusion_direction")),
+            5.0);
+  EXPECT_GT(b.inliers.size(), 2000u);
+  EXPECT_NEAR(static_cast<double>(b.inliers.size()), static_cast<double>(f.inliers.size()),
+              0.02 * static_cast<double>(f.inliers.size()));
+  EXPECT_THROW(make_cylinder({{"ransac", {{"max_points", -1}}}}), ConfigError);
+  EXPECT_THROW(make_cylinder({{"ransac", {{"max_points", 2.5}}}}), ConfigError);
+}
+
 TEST_F(CylinderTest, SuppliedNormalsAreUsed) {
   // Exact normals from the ground truth: radial on the wall, along the axis on the caps.
   const double r = 0.034, h = 0.12;
@@ -452,6 +487,7 @@ TEST(CylinderConfig, SchemaDefaultsMatchOptions) {
   EXPECT_EQ(from_schema.distance_threshold, d.distance_threshold);
   EXPECT_EQ(from_schema.normal_distance_weight, d.normal_distance_weight);
   EXPECT_EQ(from_schema.max_iterations, d.max_iterations);
+  EXPECT_EQ(from_schema.max_points, d.max_points);
   EXPECT_EQ(from_schema.min_inlier_ratio, d.min_inlier_ratio);
   EXPECT_EQ(from_schema.min_arc_deg, d.min_arc_deg);
   EXPECT_EQ(from_schema.normal_neighbors, d.normal_neighbors);

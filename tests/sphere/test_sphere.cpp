@@ -179,6 +179,9 @@ TEST(SphereConfig, DefaultsAndErrors) {
   EXPECT_THROW(make_sphere({{"band", {0.2, 0.1}}}), ConfigError);
   EXPECT_THROW(make_sphere({{"radius", 0.1}}), ConfigError);
   EXPECT_THROW(make_sphere({{"ransac", {{"max_iterations", 0}}}}), ConfigError);
+  EXPECT_EQ(d["ransac"]["max_points"].get<int>(), 2000);  // the point budget
+  EXPECT_THROW(make_sphere({{"ransac", {{"max_points", -1}}}}), ConfigError);
+  EXPECT_THROW(make_sphere({{"ransac", {{"max_points", "all"}}}}), ConfigError);
   // The schema is JSON and carries the same defaults.
   const nlohmann::json schema = nlohmann::json::parse(sphere_schema());
   EXPECT_EQ(schema["properties"]["band"]["default"], d["band"]);
