@@ -151,7 +151,9 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
         points[i].cast<float>();
   }
   PointGrid grid;
-  if (radius > 0.0) grid.build(xyz.data(), static_cast<std::size_t>(n), 3, radius);
+  // Cells of half the radius: a query visits 5^3 cells but ~30% fewer points than with cells
+  // of the radius (3^3 larger ones) on a surface; the answers are the same.
+  if (radius > 0.0) grid.build(xyz.data(), static_cast<std::size_t>(n), 3, 0.5 * radius);
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
   auto nearest = [&](int i, std::vector<int>& idx, std::vector<float>& d2) {
