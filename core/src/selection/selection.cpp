@@ -142,9 +142,9 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
   out.radius = radius;
   long total_found = 0;
 
-  // The neighbours within the radius from a uniform grid of cells of that side (exactly the
-  // answers of a k-d tree's radius search, in another order, without its sorting); a k-d tree
-  // only for the N nearest, when a point has fewer than N within the radius or no radius is used.
+  // The neighbours within the radius from a uniform grid (exactly the answers of a k-d tree's
+  // radius search, in another order, without its sorting); a k-d tree only for the N nearest,
+  // when a point has fewer than N within the radius or no radius is used.
   std::vector<float> xyz(3 * static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * static_cast<std::size_t>(i)) =
@@ -168,18 +168,15 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
 
   // N neighbours including the query point itself (the search returns it at distance 0).
   std::vector<int> idx;
-  std::vector<float> d2;
+  std::vector<float> d2;  // the k-d tree's output only; the distances are recomputed in double
   std::vector<Eigen::Vector3d> local;
   idx.reserve(static_cast<std::size_t>(n));
-  d2.reserve(static_cast<std::size_t>(n));
   out.sigma.assign(n, 0.0);
   for (int i = 0; i < n; ++i) {
     idx.clear();
-    d2.clear();
     if (radius > 0.0) {
-      grid.for_each_within(grid.point(static_cast<std::size_t>(i)), radius, [&](int j, float dd) {
+      grid.for_each_within(grid.point(static_cast<std::size_t>(i)), radius, [&](int j, float) {
         idx.push_back(j);
-        d2.push_back(dd);
         return true;
       });
     }

@@ -94,12 +94,14 @@ double number(const nlohmann::json& obj, const char* key, double fallback,
   return v.get<double>();
 }
 
+// An integer in [lowest, 1e9]; lowest 1 by default ("a positive integer").
 int integer(const nlohmann::json& obj, const char* key, int fallback,
-            const std::string& prefix = "") {
+            const std::string& prefix = "", int lowest = 1) {
   if (!obj.contains(key)) return fallback;
   const nlohmann::json& v = obj.at(key);
-  if (!v.is_number_integer() || v.get<long long>() < 1 || v.get<long long>() > 1000000000) {
-    bad(prefix + key, "a positive integer", v);
+  if (!v.is_number_integer() || v.get<long long>() < lowest || v.get<long long>() > 1000000000) {
+    bad(prefix + key, lowest == 1 ? "a positive integer" : "an integer >= " + std::to_string(lowest),
+        v);
   }
   return v.get<int>();
 }
@@ -201,13 +203,7 @@ CylinderOptions cylinder_options(const nlohmann::json& config) {
   o.normal_distance_weight =
       number(ransac, "normal_distance_weight", o.normal_distance_weight, "ransac.");
   o.max_iterations = integer(ransac, "max_iterations", o.max_iterations, "ransac.");
-  if (ransac.contains("max_points")) {
-    const nlohmann::json& v = ransac.at("max_points");
-    if (!v.is_number_integer() || v.get<long long>() < 0 || v.get<long long>() > 1000000000) {
-      bad("ransac.max_points", "an integer >= 0", v);
-    }
-    o.max_points = v.get<int>();
-  }
+  o.max_points = integer(ransac, "max_points", o.max_points, "ransac.", 0);
   if (!(o.distance_threshold > 0.0)) {
     bad("ransac.distance_threshold", "a number > 0", ransac.at("distance_threshold"));
   }

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
 #include <string>
 #include <vector>
 
@@ -264,7 +265,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     if (inliers.size() < 7) break;
   }
   std::vector<int> all(n);
-  for (std::size_t i = 0; i < n; ++i) all[i] = static_cast<int>(i);
+  std::iota(all.begin(), all.end(), 0);
   inliers = collect_inliers(pts, *normals, c, o.distance_threshold, all);
 
   if (inliers.size() < static_cast<std::size_t>(kMinPoints)) {

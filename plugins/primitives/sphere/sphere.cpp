@@ -57,6 +57,13 @@ double number(const nlohmann::json& v, const std::string& key) {
   return v.get<double>();
 }
 
+int integer(const nlohmann::json& v, const std::string& key, int lowest) {
+  if (!v.is_number_integer() || v.get<long long>() < lowest || v.get<long long>() > 1000000000) {
+    bad(key, "an integer >= " + std::to_string(lowest), v);
+  }
+  return static_cast<int>(v.get<long long>());
+}
+
 // PrimitiveModel's accessors are not exported from the core (types.h lacks PRIMGRASP_EXPORT),
 // so the plugin reads its own two parameters.
 const std::vector<double>* param(const PrimitiveModel& m, const char* name) {
@@ -170,16 +177,8 @@ std::unique_ptr<Primitive> make_sphere(const nlohmann::json& config) {
   if (!(o.distance_threshold > 0.0)) {
     bad("ransac.distance_threshold", "a number > 0", r.at("distance_threshold"));
   }
-  const nlohmann::json& it = r.at("max_iterations");
-  if (!it.is_number_integer() || it.get<long long>() < 1 || it.get<long long>() > 1000000000) {
-    bad("ransac.max_iterations", "an integer >= 1", it);
-  }
-  o.max_iterations = static_cast<int>(it.get<long long>());
-  const nlohmann::json& mp = r.at("max_points");
-  if (!mp.is_number_integer() || mp.get<long long>() < 0 || mp.get<long long>() > 1000000000) {
-    bad("ransac.max_points", "an integer >= 0", mp);
-  }
-  o.max_points = static_cast<int>(mp.get<long long>());
+  o.max_iterations = integer(r.at("max_iterations"), "ransac.max_iterations", 1);
+  o.max_points = integer(r.at("max_points"), "ransac.max_points", 0);
   o.min_inlier_ratio = number(c.at("min_inlier_ratio"), "min_inlier_ratio");
   if (!(o.min_inlier_ratio > 0.0 && o.min_inlier_ratio <= 1.0)) {
     bad("min_inlier_ratio", "a number in (0, 1]", c.at("min_inlier_ratio"));
