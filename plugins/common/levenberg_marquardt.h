@@ -3,6 +3,8 @@
 // the .cpp that already includes Ceres.
 #pragma once
 
+#include <cmath>
+
 #include <ceres/ceres.h>
 
 namespace primgrasp::plugin_support {
@@ -19,6 +21,22 @@ inline ceres::Solver::Options levenberg_marquardt_options() {
   options.logging_type = ceres::SILENT;
   options.minimizer_progress_to_stdout = false;
   return options;
+}
+
+// A residual r robustified by Huber's loss of scale `delta` (Ceres' HuberLoss: rho(s) = s for
+// s <= delta^2, 2 delta sqrt(s) - delta^2 above) as a pseudo-residual r' with r'^2 = rho(r^2),
+// so a cost function with many residuals in one block minimises the same Huber cost as one
+// block per residual with a HuberLoss. *derivative = dr'/dr, which scales the residual's
+// Jacobian. delta <= 0: r unchanged.
+inline double huber_residual(double r, double delta, double* derivative) {
+  const double a = std::abs(r);
+  if (!(delta > 0.0) || a <= delta) {
+    *derivative = 1.0;
+    return r;
+  }
+  const double robust = std::sqrt(2.0 * delta * a - delta * delta);  // > delta here
+  *derivative = delta / robust;
+  return r < 0.0 ? -robust : robust;
 }
 
 }  // namespace primgrasp::plugin_support

@@ -11,3 +11,5 @@ primgrasp_add_test(test_cylinder_scene
 # The Detector loads the primitive and robot modules from the build tree.
 add_dependencies(test_cylinder_scene pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
   pg_robot_parallel_gripper)
+# cylinder_residuals.h includes plugins/common (the in-tree plugins' shared helpers).
+target_include_directories(test_cylinder PRIVATE ${PROJECT_SOURCE_DIR}/plugins)

@@ -15,6 +15,7 @@
 #include <valijson/validator.hpp>
 
 #include "cylinder.h"
+#include "cylinder_residuals.h"
 #include "model_params.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
@@ -441,6 +442,87 @@ TEST_F(CylinderTest, PointBudgetKeepsTheFit) {
               0.02 * static_cast<double>(f.inliers.size()));
   EXPECT_THROW(make_cylinder({{"ransac", {{"max_points", -1}}}}), ConfigError);
   EXPECT_THROW(make_cylinder({{"ransac", {{"max_points", 2.5}}}}), ConfigError);
+}
+
+// The plugin's RANSAC inlier count (cylinder_fit.cpp) must count exactly what PCL's does, or
+// the fits would change with the speed-up: noisy normals (about 5 deg) so that many points sit
+// near the normal term's limit, hypotheses around the truth (where the decisions are close) and
+// far from it, and the normal weights 0, 0.01, 0.1 (the default) and 1.
+TEST(CylinderRansacCount, CountsExactlyWhatPclCounts) {
+  SampleOptions o;
+  o.noise = 0.001;
+  o.seed = 11;
+  const Cluster c = sample_cylinder({0.0, 0.0, 0.06}, Eigen::Vector3d::UnitZ(), 0.035, 0.12, o);
+  std::mt19937 rng(3);
+  std::normal_distribution<double> tilt(0.0, 0.08);  // rad per component
+  std::vector<Eigen::Vector3d> normals;
+  for (const Eigen::Vector3d& p : c.points) {
+    const Eigen::Vector3d radial(p.x(), p.y(), 0.0);
+    normals.push_back((radial.normalized() + Eigen::Vector3d(tilt(rng), tilt(rng), tilt(rng)))
+                          .normalized());
+  }
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  std::vector<std::vector<float>> hypotheses;
+  for (int k = 0; k < 200; ++k) {
+    const double spread = k < 100 ? 0.02 : 1.0;  // near the truth, then anywhere
+    const Eigen::Vector3d point(0.01 * spread * u(rng), 0.01 * spread * u(rng), 0.06 * u(rng));
+    const Eigen::Vector3d axis =
+        (Eigen::Vector3d::UnitZ() + spread * Eigen::Vector3d(u(rng), u(rng), u(rng))).normalized();
+    const double radius = 0.035 + 0.004 * spread * u(rng);
+    hypotheses.push_back({static_cast<float>(point.x()), static_cast<float>(point.y()),
+                          static_cast<float>(point.z()), static_cast<float>(axis.x()),
+                          static_cast<float>(axis.y()), static_cast<float>(axis.z()),
+                          static_cast<float>(radius)});
+  }
+  for (const double weight : {0.0, 0.01, 0.1, 1.0}) {
+    std::vector<std::size_t> counts;
+    EXPECT_TRUE(cylinder_detail::fast_count_matches_pcl(c.points, normals, hypotheses, weight,
+                                                        0.005, &counts))
+        << "normal weight " << weight;
+    // Not vacuous: near the truth many points count (at weight 1 only near-perfect normals).
+    const std::size_t best = *std::max_element(counts.begin(), counts.end());
+    EXPECT_GT(best, weight < 1.0 ? c.points.size() / 10 : 0u) << "normal weight " << weight;
+  }
+}
+
+// The one-block residuals of the LM refinement (cylinder_residuals.h): their analytic
+// derivatives against central differences, on points inside and outside the Huber scale.
+TEST(CylinderResidualsTest, JacobianMatchesFiniteDifferences) {
+  const std::vector<Eigen::Vector3d> points = {
+      {0.036, 0.0, 0.02}, {-0.02, 0.03, 0.09}, {0.0, -0.05, 0.0}, {0.01, 0.0, 0.04}};
+  const std::vector<int> indices = {0, 1, 2, 3};
+  const double huber = 0.005;
+  const cylinder_detail::CylinderResiduals cost(points, indices, huber);
+  const Eigen::Vector3d axis = Eigen::Vector3d(0.05, -0.02, 1.0).normalized();
+  std::vector<double> blocks[3] = {{0.001, -0.002, 0.01}, {axis.x(), axis.y(), axis.z()}, {0.035}};
+  const int sizes[3] = {3, 3, 1};
+  const int n = static_cast<int>(points.size());
+  std::vector<double> residuals(n);
+  std::vector<double> jac[3] = {std::vector<double>(3 * n), std::vector<double>(3 * n),
+                                std::vector<double>(n)};
+  const double* params[3] = {blocks[0].data(), blocks[1].data(), blocks[2].data()};
+  double* jacobians[3] = {jac[0].data(), jac[1].data(), jac[2].data()};
+  ASSERT_TRUE(cost.Evaluate(params, residuals.data(), jacobians));
+  // Points 2 and 3 lie beyond the Huber scale: their residuals are the robust ones.
+  EXPECT_GT(std::abs(residuals[2]), huber);
+  EXPECT_GT(std::abs(residuals[3]), huber);
+  const double h = 1e-7;
+  for (int b = 0; b < 3; ++b) {
+    for (int j = 0; j < sizes[b]; ++j) {
+      std::vector<double> plus(n), minus(n);
+      const double keep = blocks[b][j];
+      blocks[b][j] = keep + h;
+      ASSERT_TRUE(cost.Evaluate(params, plus.data(), nullptr));
+      blocks[b][j] = keep - h;
+      ASSERT_TRUE(cost.Evaluate(params, minus.data(), nullptr));
+      blocks[b][j] = keep;
+      for (int i = 0; i < n; ++i) {
+        // Central differences at h = 1e-7 err by about 1e-8 here (rounding / h dominates).
+        EXPECT_NEAR(jac[b][i * sizes[b] + j], (plus[i] - minus[i]) / (2 * h), 1e-5)
+            << "block " << b << " coordinate " << j << " point " << i;
+      }
+    }
+  }
 }
 
 TEST_F(CylinderTest, SuppliedNormalsAreUsed) {

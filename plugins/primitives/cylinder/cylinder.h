@@ -72,6 +72,16 @@ CylinderOptions cylinder_options(const nlohmann::json& config);
 FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& options,
                        std::uint64_t seed);
 
+namespace cylinder_detail {
+// Test hook: counts each hypothesis (PCL cylinder coefficients: point, direction, radius) with
+// the plugin's RANSAC inlier count and with PCL's own; true when they agree on every one.
+bool fast_count_matches_pcl(const std::vector<Eigen::Vector3d>& points,
+                            const std::vector<Eigen::Vector3d>& normals,
+                            const std::vector<std::vector<float>>& hypotheses,
+                            double normal_distance_weight, double threshold,
+                            std::vector<std::size_t>* counts);
+}  // namespace cylinder_detail
+
 // Table III for a model of fit_cylinder(); empty when the model is unusable.
 std::vector<Grasp> cylinder_grasps(const PrimitiveModel& model, const CylinderOptions& options,
                                    const RobotAdapter& robot);

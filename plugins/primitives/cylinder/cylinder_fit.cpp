@@ -22,6 +22,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "cylinder.h"
+#include "cylinder_residuals.h"
 #include "model_params.h"
 #include "protrusion.h"
 
@@ -32,7 +33,11 @@ using Model = pcl::SampleConsensusModelCylinder<pcl::PointXYZ, pcl::Normal>;
 
 constexpr int kMinPoints = 20;  // below this neither normals nor a 7-parameter fit are meaningful
 
-// PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
+// PCL's cylinder model with two changes that leave every RANSAC decision as it was:
+// - PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
+// - countWithinDistance, where RANSAC spends its time, counts the same points with the same
+//   arithmetic, with the line set up once per hypothesis instead of once per point and the
+//   arc cosine skipped where the normal cannot pass (below). fast_count_matches_pcl() checks it.
 class SeededCylinderModel : public Model {
  public:
   SeededCylinderModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
@@ -40,21 +45,48 @@ class SeededCylinderModel : public Model {
       : Model(cloud, indices) {
     rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
   }
-};
 
-// Residual of one point: its distance to the axis minus the radius.
-struct AxisDistance {
-  explicit AxisDistance(const Eigen::Vector3d& p) : p_(p) {}
-  template <typename T>
-  bool operator()(const T* point, const T* axis, const T* radius, T* residual) const {
-    const T d[3] = {T(p_.x()) - point[0], T(p_.y()) - point[1], T(p_.z()) - point[2]};
-    const T t = d[0] * axis[0] + d[1] * axis[1] + d[2] * axis[2];
-    const T e[3] = {d[0] - t * axis[0], d[1] - t * axis[1], d[2] - t * axis[2]};
-    // The tiny constant keeps the derivative finite for a point exactly on the axis.
-    residual[0] = ceres::sqrt(e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + T(1e-18)) - radius[0];
-    return true;
+  std::size_t countWithinDistance(const Eigen::VectorXf& coeff,
+                                  const double threshold) const override {
+    if (!isModelValid(coeff)) return 0;
+    const Eigen::Vector4f line_pt(coeff[0], coeff[1], coeff[2], 0.0f);
+    const Eigen::Vector4f line_dir(coeff[3], coeff[4], coeff[5], 0.0f);
+    const float ptdotdir = line_pt.dot(line_dir);
+    const float dirdotdir = 1.0f / line_dir.dot(line_dir);
+    const double w = normal_distance_weight_;
+    // A point passes only if w * angle < threshold, i.e. angle < threshold / w; its angle is
+    // acos(|cos|), so a |cos| below cos(threshold / w), less a relative 1e-6 for the rounding
+    // of acos, fails without computing it. (w = 0: every angle passes.)
+    const double angle_max = w > 0.0 ? threshold / w : INFINITY;
+    const double cos_floor =
+        angle_max < M_PI / 2 ? std::cos(angle_max) * (1.0 - 1e-6) : -1.0;
+    std::size_t count = 0;
+    for (const auto index : *indices_) {
+      const pcl::PointXYZ& p = (*input_)[index];
+      const Eigen::Vector4f pt(p.x, p.y, p.z, 0.0f);
+      const double weighted_euclid =
+          (1.0 - w) * std::abs(std::sqrt(pcl::sqrPointToLineDistance(pt, line_pt, line_dir)) -
+                               coeff[6]);
+      if (weighted_euclid > threshold) continue;
+      const float k = (pt.dot(line_dir) - ptdotdir) * dirdotdir;
+      Eigen::Vector4f dir = pt - (line_pt + k * line_dir);
+      dir.normalize();
+      const pcl::Normal& m = (*normals_)[index];
+      const Eigen::Vector4f n(m.normal[0], m.normal[1], m.normal[2], 0.0f);
+      // pcl::getAngle3D's cosine, then its clamp and arc cosine only where needed.
+      double c = n.normalized().dot(dir.normalized());
+      if (std::abs(c) < cos_floor) continue;
+      c = std::clamp(c, -1.0, 1.0);
+      double angle = std::abs(std::acos(c));
+      angle = std::min(angle, M_PI - angle);
+      if (std::abs(w * angle + weighted_euclid) < threshold) ++count;
+    }
+    return count;
   }
-  Eigen::Vector3d p_;
+
+  std::size_t pcl_count(const Eigen::VectorXf& coeff, double threshold) const {
+    return Model::countWithinDistance(coeff, threshold);
+  }
 };
 
 struct Cyl {
@@ -76,11 +108,10 @@ bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inl
   double axis[3] = {c.axis.x(), c.axis.y(), c.axis.z()};
   double radius = std::clamp(c.radius, o.radius_min, o.radius_max);
   ceres::Problem problem;
-  for (int i : inliers) {
-    problem.AddResidualBlock(
-        new ceres::AutoDiffCostFunction<AxisDistance, 1, 3, 3, 1>(new AxisDistance(pts[i])),
-        new ceres::HuberLoss(o.distance_threshold), point, axis, &radius);
-  }
+  // One block of every inlier's Huber-robustified residual (cylinder_residuals.h).
+  problem.AddResidualBlock(
+      new cylinder_detail::CylinderResiduals(pts, inliers, o.distance_threshold), nullptr,
+      point, axis, &radius);
   problem.SetManifold(axis, new ceres::SphereManifold<3>());
   problem.SetParameterLowerBound(&radius, 0, o.radius_min);
   problem.SetParameterUpperBound(&radius, 0, o.radius_max);
@@ -364,4 +395,37 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   return result;
 }
 
+namespace cylinder_detail {
+
+bool fast_count_matches_pcl(const std::vector<Eigen::Vector3d>& points,
+                            const std::vector<Eigen::Vector3d>& normals,
+                            const std::vector<std::vector<float>>& hypotheses,
+                            double normal_distance_weight, double threshold,
+                            std::vector<std::size_t>* counts) {
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  auto cloud_normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(points[i].x()),
+                                   static_cast<float>(points[i].y()),
+                                   static_cast<float>(points[i].z())));
+    cloud_normals->push_back(pcl::Normal(static_cast<float>(normals[i].x()),
+                                         static_cast<float>(normals[i].y()),
+                                         static_cast<float>(normals[i].z())));
+  }
+  pcl::Indices all(points.size());
+  std::iota(all.begin(), all.end(), 0);
+  SeededCylinderModel model(cloud, all, 1);
+  model.setInputNormals(cloud_normals);
+  model.setNormalDistanceWeight(normal_distance_weight);
+  bool same = true;
+  for (const std::vector<float>& h : hypotheses) {
+    const Eigen::VectorXf coeff = Eigen::Map<const Eigen::VectorXf>(h.data(), 7);
+    const std::size_t fast = model.countWithinDistance(coeff, threshold);
+    if (counts != nullptr) counts->push_back(fast);
+    same = same && fast == model.pcl_count(coeff, threshold);
+  }
+  return same;
+}
+
+}  // namespace cylinder_detail
 }  // namespace primgrasp
