@@ -36,8 +36,9 @@ constexpr int kMinPoints = 20;  // below this neither normals nor a 7-parameter 
 // PCL's cylinder model with two changes that leave every RANSAC decision as it was:
 // - PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
 // - countWithinDistance, where RANSAC spends its time, counts the same points with the same
-//   arithmetic, with the line set up once per hypothesis instead of once per point and the
-//   arc cosine skipped where the normal cannot pass (below). fast_count_matches_pcl() checks it.
+//   arithmetic, with the line set up once per hypothesis instead of once per point, and the
+//   square root and the arc cosine skipped where the point cannot pass (below).
+//   fast_count_matches_pcl() checks it.
 class SeededCylinderModel : public Model {
  public:
   SeededCylinderModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
@@ -60,10 +61,20 @@ class SeededCylinderModel : public Model {
     const double angle_max = w > 0.0 ? threshold / w : INFINITY;
     const double cos_floor =
         angle_max < M_PI / 2 ? std::cos(angle_max) * (1.0 - 1e-6) : -1.0;
+    // The distance test alone, on the squared distance to the axis times |dir|^2 (before
+    // PCL's division and square root): a point outside [r - t, r + t] (t = threshold / (1 - w)),
+    // widened by a relative 1e-5 for the rounding of both, fails without them.
+    const float dir_sq = line_dir.squaredNorm();
+    const double band = w < 1.0 ? threshold / (1.0 - w) : INFINITY;
+    const double lo = coeff[6] - band, hi = coeff[6] + band;
+    const double sq_lo = lo > 0.0 ? lo * lo * dir_sq * (1.0 - 1e-5) : -1.0;
+    const double sq_hi = std::isfinite(hi) ? hi * hi * dir_sq * (1.0 + 1e-5) : INFINITY;
     std::size_t count = 0;
     for (const auto index : *indices_) {
       const pcl::PointXYZ& p = (*input_)[index];
       const Eigen::Vector4f pt(p.x, p.y, p.z, 0.0f);
+      const float cross_sq = line_dir.cross3(line_pt - pt).squaredNorm();
+      if (cross_sq < sq_lo || cross_sq > sq_hi) continue;
       const double weighted_euclid =
           (1.0 - w) * std::abs(std::sqrt(pcl::sqrPointToLineDistance(pt, line_pt, line_dir)) -
                                coeff[6]);
