@@ -16,6 +16,7 @@
 
 #include "cylinder.h"
 #include "cylinder_residuals.h"
+#include "jacobian_check.h"
 #include "model_params.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
@@ -486,7 +487,8 @@ TEST(CylinderRansacCount, CountsExactlyWhatPclCounts) {
 }
 
 // The one-block residuals of the LM refinement (cylinder_residuals.h): their analytic
-// derivatives against central differences, on points inside and outside the Huber scale.
+// derivatives against central differences (h = 1e-7: they err by about 1e-8 here, rounding / h
+// dominating), on points inside and outside the Huber scale.
 TEST(CylinderResidualsTest, JacobianMatchesFiniteDifferences) {
   const std::vector<Eigen::Vector3d> points = {
       {0.036, 0.0, 0.02}, {-0.02, 0.03, 0.09}, {0.0, -0.05, 0.0}, {0.01, 0.0, 0.04}};
@@ -494,35 +496,11 @@ TEST(CylinderResidualsTest, JacobianMatchesFiniteDifferences) {
   const double huber = 0.005;
   const cylinder_detail::CylinderResiduals cost(points, indices, huber);
   const Eigen::Vector3d axis = Eigen::Vector3d(0.05, -0.02, 1.0).normalized();
-  std::vector<double> blocks[3] = {{0.001, -0.002, 0.01}, {axis.x(), axis.y(), axis.z()}, {0.035}};
-  const int sizes[3] = {3, 3, 1};
-  const int n = static_cast<int>(points.size());
-  std::vector<double> residuals(n);
-  std::vector<double> jac[3] = {std::vector<double>(3 * n), std::vector<double>(3 * n),
-                                std::vector<double>(n)};
-  const double* params[3] = {blocks[0].data(), blocks[1].data(), blocks[2].data()};
-  double* jacobians[3] = {jac[0].data(), jac[1].data(), jac[2].data()};
-  ASSERT_TRUE(cost.Evaluate(params, residuals.data(), jacobians));
+  const std::vector<double> r = testing::expect_jacobian_matches_central_differences(
+      cost, {{0.001, -0.002, 0.01}, {axis.x(), axis.y(), axis.z()}, {0.035}});
   // Points 2 and 3 lie beyond the Huber scale: their residuals are the robust ones.
-  EXPECT_GT(std::abs(residuals[2]), huber);
-  EXPECT_GT(std::abs(residuals[3]), huber);
-  const double h = 1e-7;
-  for (int b = 0; b < 3; ++b) {
-    for (int j = 0; j < sizes[b]; ++j) {
-      std::vector<double> plus(n), minus(n);
-      const double keep = blocks[b][j];
-      blocks[b][j] = keep + h;
-      ASSERT_TRUE(cost.Evaluate(params, plus.data(), nullptr));
-      blocks[b][j] = keep - h;
-      ASSERT_TRUE(cost.Evaluate(params, minus.data(), nullptr));
-      blocks[b][j] = keep;
-      for (int i = 0; i < n; ++i) {
-        // Central differences at h = 1e-7 err by about 1e-8 here (rounding / h dominates).
-        EXPECT_NEAR(jac[b][i * sizes[b] + j], (plus[i] - minus[i]) / (2 * h), 1e-5)
-            << "block " << b << " coordinate " << j << " point " << i;
-      }
-    }
-  }
+  EXPECT_GT(std::abs(r[2]), huber);
+  EXPECT_GT(std::abs(r[3]), huber);
 }
 
 TEST_F(CylinderTest, SuppliedNormalsAreUsed) {

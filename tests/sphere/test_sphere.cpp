@@ -9,7 +9,9 @@
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
+#include "jacobian_check.h"
 #include "sphere.h"
+#include "sphere_residuals.h"
 #include "synthetic_clusters.h"
 
 namespace primgrasp {
@@ -56,6 +58,17 @@ TEST(SphereFit, RecoversCentreAndRadiusOnViews) {
   }
   std::printf("worst centre error %.2f mm, worst radius error %.2f mm\n", worst_c * 1e3,
               worst_r * 1e3);
+}
+
+// The one-block residuals of the LM refinement (sphere_residuals.h): analytic derivatives
+// against central differences (they err by about 1e-8 at h = 1e-7).
+TEST(SphereResidualsTest, JacobianMatchesFiniteDifferences) {
+  const std::vector<Eigen::Vector3d> points = {
+      {0.04, 0.0, 0.01}, {-0.02, 0.03, 0.05}, {0.0, -0.05, 0.0}, {0.3, 0.2, -0.1}};
+  const sphere_detail::SphereResiduals cost(points, {0, 1, 2, 3});
+  const std::vector<double> r = testing::expect_jacobian_matches_central_differences(
+      cost, {{0.001, -0.002, 0.01}, {0.04}});
+  EXPECT_NEAR(r[0], Eigen::Vector3d(0.039, 0.002, 0.0).norm() - 0.04, 1e-12);
 }
 
 TEST(SphereFit, DeterministicForSameSeed) {

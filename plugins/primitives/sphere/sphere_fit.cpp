@@ -15,6 +15,7 @@
 
 #include "common/levenberg_marquardt.h"
 #include "common/point_budget.h"
+#include "sphere_residuals.h"
 
 namespace primgrasp::sphere_detail {
 namespace {
@@ -35,18 +36,6 @@ class SeededSphereModel : public pcl::SampleConsensusModelSphere<pcl::PointXYZ> 
       : pcl::SampleConsensusModelSphere<pcl::PointXYZ>(cloud, false) {
     rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
   }
-};
-
-// Residual |p - c| - r of one inlier (Sec. IV-B: LM refinement of the sphere).
-struct SphereResidual {
-  explicit SphereResidual(const Eigen::Vector3d& p) : p_(p) {}
-  template <typename T>
-  bool operator()(const T* c, const T* r, T* residual) const {
-    const T dx = T(p_.x()) - c[0], dy = T(p_.y()) - c[1], dz = T(p_.z()) - c[2];
-    residual[0] = ceres::sqrt(dx * dx + dy * dy + dz * dz) - r[0];
-    return true;
-  }
-  Eigen::Vector3d p_;
 };
 
 }  // namespace
@@ -115,11 +104,10 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
 
   // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards).
   ceres::Problem problem;
-  for (const auto k : ransac_inliers) {
-    problem.AddResidualBlock(new ceres::AutoDiffCostFunction<SphereResidual, 1, 3, 1>(
-                                 new SphereResidual(points[sample[k]])),
-                             nullptr, c, r);
-  }
+  std::vector<int> refined;  // cluster indices of the RANSAC inliers, one residual block
+  refined.reserve(ransac_inliers.size());
+  for (const auto k : ransac_inliers) refined.push_back(static_cast<int>(sample[k]));
+  problem.AddResidualBlock(new SphereResiduals(points, std::move(refined)), nullptr, c, r);
   problem.SetParameterLowerBound(r, 0, o.radius_min);
   problem.SetParameterUpperBound(r, 0, o.radius_max);
   const ceres::Solver::Options so = plugin_support::levenberg_marquardt_options();
