@@ -8,3 +8,7 @@ target_include_directories(test_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/core/
 primgrasp_add_test(test_smoothing SOURCES test_smoothing.cpp
   LIBS pg_stage_filtering pg::pcl LABELS segmentation)
 target_include_directories(test_smoothing PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+
+# primgrasp/euclidean_components.h against pcl::EuclideanClusterExtraction.
+primgrasp_add_test(test_euclidean_components SOURCES test_euclidean_components.cpp
+  LIBS primgrasp_core pg::pcl LABELS segmentation)

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-#include "primgrasp/point_grid.h"
+#include "primgrasp/euclidean_components.h"
 
 namespace primgrasp::cylinder_detail {
 
@@ -24,38 +24,26 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
   if (static_cast<int>(candidates.size()) < options.min_points) return out;
 
   // Euclidean clusters of the candidates (two are linked within cluster_tolerance, as PCL's
-  // EuclideanClusterExtraction links them), on a uniform grid: the biggest component of at
-  // least min_points; the first found of equal size (components are grown in index order).
+  // EuclideanClusterExtraction links them): the biggest component of at least min_points; of
+  // equal ones, the one whose first candidate comes first.
   std::vector<float> xyz(3 * candidates.size());
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * k) = points[candidates[k]].cast<float>();
   }
-  PointGrid grid;
-  grid.build(xyz.data(), candidates.size(), 3, options.cluster_tolerance);
-  std::vector<int> component(candidates.size(), -1);
-  std::vector<int> biggest, current, stack;
-  for (std::size_t seed = 0; seed < candidates.size(); ++seed) {
-    if (component[seed] >= 0) continue;
-    current.clear();
-    stack.assign(1, static_cast<int>(seed));
-    component[seed] = static_cast<int>(seed);
-    while (!stack.empty()) {
-      const int k = stack.back();
-      stack.pop_back();
-      current.push_back(k);
-      grid.for_each_within(grid.point(static_cast<std::size_t>(k)), options.cluster_tolerance,
-                           [&](int j, float) {
-                             if (component[static_cast<std::size_t>(j)] < 0) {
-                               component[static_cast<std::size_t>(j)] = static_cast<int>(seed);
-                               stack.push_back(j);
-                             }
-                             return true;
-                           });
+  EuclideanComponents components;
+  const int count = components.compute(xyz.data(), candidates.size(), 3, options.cluster_tolerance);
+  std::vector<int> size(static_cast<std::size_t>(count), 0);
+  for (const int label : components.labels()) ++size[static_cast<std::size_t>(label)];
+  int best = -1;
+  for (int c = 0; c < count; ++c) {
+    if (size[static_cast<std::size_t>(c)] >= options.min_points &&
+        (best < 0 || size[static_cast<std::size_t>(c)] > size[static_cast<std::size_t>(best)])) {
+      best = c;
     }
-    if (static_cast<int>(current.size()) >= options.min_points &&
-        current.size() > biggest.size()) {
-      biggest.swap(current);
-    }
+  }
+  std::vector<int> biggest;  // indices into candidates
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    if (components.labels()[k] == best) biggest.push_back(static_cast<int>(k));
   }
   if (biggest.empty()) return out;
 
