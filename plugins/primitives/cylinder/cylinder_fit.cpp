@@ -22,6 +22,7 @@
 #include <pcl/search/kdtree.h>
 
 #include "cylinder.h"
+#include "primgrasp/point_grid.h"
 #include "cylinder_residuals.h"
 #include "model_params.h"
 #include "protrusion.h"
@@ -36,15 +37,17 @@ constexpr int kMinPoints = 20;  // below this neither normals nor a 7-parameter 
 // PCL's cylinder model with two changes that leave every RANSAC decision as it was:
 // - PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
 // - countWithinDistance, where RANSAC spends its time, counts the same points with the same
-//   arithmetic, with the line set up once per hypothesis instead of once per point, and the
-//   square root and the arc cosine skipped where the point cannot pass (below).
-//   fast_count_matches_pcl() checks it.
+//   arithmetic, but visits the points cell by cell (cubes of side `cell`, built once): a cell
+//   whose every point is farther from the cylinder's shell than the distance test allows is
+//   skipped whole, and within a cell the division, square root and arc cosine are skipped
+//   for a point that cannot pass (below). fast_count_matches_pcl() checks the counts.
 class SeededCylinderModel : public Model {
  public:
   SeededCylinderModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                      const pcl::Indices& indices, std::uint64_t seed)
+                      const pcl::Indices& indices, std::uint64_t seed, double cell)
       : Model(cloud, indices) {
     rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
+    build_cells(cell);
   }
 
   std::size_t countWithinDistance(const Eigen::VectorXf& coeff,
@@ -55,42 +58,53 @@ class SeededCylinderModel : public Model {
     const float ptdotdir = line_pt.dot(line_dir);
     const float dirdotdir = 1.0f / line_dir.dot(line_dir);
     const double w = normal_distance_weight_;
+    // The distance test alone: |d - r| <= band, d the point's distance to the axis. A cell
+    // whose centre is at distance d_c passes only if [d_c - rho, d_c + rho] (rho: its farthest
+    // point from the centre; triangle inequality) meets [r - band, r + band]; 10 um of slack
+    // cover the float rounding of PCL's distance (coordinates ~1 m, float epsilon 1.2e-7).
+    const double band = w < 1.0 ? threshold / (1.0 - w) : INFINITY;
+    const Eigen::Vector3d axis_pt = line_pt.head<3>().cast<double>();
+    const Eigen::Vector3d axis_dir = line_dir.head<3>().cast<double>().normalized();
+    // Within a cell, the same test on the squared cross product times |dir|^2 (before PCL's
+    // division and square root), widened by a relative 1e-5 for their rounding.
+    const float dir_sq = line_dir.squaredNorm();
+    const double lo = coeff[6] - band, hi = coeff[6] + band;
+    const double sq_lo = lo > 0.0 ? lo * lo * dir_sq * (1.0 - 1e-5) : -1.0;
+    const double sq_hi = std::isfinite(hi) ? hi * hi * dir_sq * (1.0 + 1e-5) : INFINITY;
     // A point passes only if w * angle < threshold, i.e. angle < threshold / w; its angle is
     // acos(|cos|), so a |cos| below cos(threshold / w), less a relative 1e-6 for the rounding
     // of acos, fails without computing it. (w = 0: every angle passes.)
     const double angle_max = w > 0.0 ? threshold / w : INFINITY;
     const double cos_floor =
         angle_max < M_PI / 2 ? std::cos(angle_max) * (1.0 - 1e-6) : -1.0;
-    // The distance test alone, on the squared distance to the axis times |dir|^2 (before
-    // PCL's division and square root): a point outside [r - t, r + t] (t = threshold / (1 - w)),
-    // widened by a relative 1e-5 for the rounding of both, fails without them.
-    const float dir_sq = line_dir.squaredNorm();
-    const double band = w < 1.0 ? threshold / (1.0 - w) : INFINITY;
-    const double lo = coeff[6] - band, hi = coeff[6] + band;
-    const double sq_lo = lo > 0.0 ? lo * lo * dir_sq * (1.0 - 1e-5) : -1.0;
-    const double sq_hi = std::isfinite(hi) ? hi * hi * dir_sq * (1.0 + 1e-5) : INFINITY;
     std::size_t count = 0;
-    for (const auto index : *indices_) {
-      const pcl::PointXYZ& p = (*input_)[index];
-      const Eigen::Vector4f pt(p.x, p.y, p.z, 0.0f);
-      const float cross_sq = line_dir.cross3(line_pt - pt).squaredNorm();
-      if (cross_sq < sq_lo || cross_sq > sq_hi) continue;
-      const double weighted_euclid =
-          (1.0 - w) * std::abs(std::sqrt(pcl::sqrPointToLineDistance(pt, line_pt, line_dir)) -
-                               coeff[6]);
-      if (weighted_euclid > threshold) continue;
-      const float k = (pt.dot(line_dir) - ptdotdir) * dirdotdir;
-      Eigen::Vector4f dir = pt - (line_pt + k * line_dir);
-      dir.normalize();
-      const pcl::Normal& m = (*normals_)[index];
-      const Eigen::Vector4f n(m.normal[0], m.normal[1], m.normal[2], 0.0f);
-      // pcl::getAngle3D's cosine, then its clamp and arc cosine only where needed.
-      double c = n.normalized().dot(dir.normalized());
-      if (std::abs(c) < cos_floor) continue;
-      c = std::clamp(c, -1.0, 1.0);
-      double angle = std::abs(std::acos(c));
-      angle = std::min(angle, M_PI - angle);
-      if (std::abs(w * angle + weighted_euclid) < threshold) ++count;
+    for (const Cell& cell : cells_) {
+      const Eigen::Vector3d v = cell.center - axis_pt;
+      const double d_c = (v - v.dot(axis_dir) * axis_dir).norm();
+      if (d_c + cell.radius + 1e-5 < lo || d_c - cell.radius - 1e-5 > hi) continue;
+      for (int k = cell.begin; k < cell.end; ++k) {
+        const auto index = by_cell_[static_cast<std::size_t>(k)];
+        const pcl::PointXYZ& p = (*input_)[index];
+        const Eigen::Vector4f pt(p.x, p.y, p.z, 0.0f);
+        const float cross_sq = line_dir.cross3(line_pt - pt).squaredNorm();
+        if (cross_sq < sq_lo || cross_sq > sq_hi) continue;
+        const double weighted_euclid =
+            (1.0 - w) * std::abs(std::sqrt(pcl::sqrPointToLineDistance(pt, line_pt, line_dir)) -
+                                 coeff[6]);
+        if (weighted_euclid > threshold) continue;
+        const float t = (pt.dot(line_dir) - ptdotdir) * dirdotdir;
+        Eigen::Vector4f dir = pt - (line_pt + t * line_dir);
+        dir.normalize();
+        const pcl::Normal& m = (*normals_)[index];
+        const Eigen::Vector4f n(m.normal[0], m.normal[1], m.normal[2], 0.0f);
+        // pcl::getAngle3D's cosine, then its clamp and arc cosine only where needed.
+        double c = n.normalized().dot(dir.normalized());
+        if (std::abs(c) < cos_floor) continue;
+        c = std::clamp(c, -1.0, 1.0);
+        double angle = std::abs(std::acos(c));
+        angle = std::min(angle, M_PI - angle);
+        if (std::abs(w * angle + weighted_euclid) < threshold) ++count;
+      }
     }
     return count;
   }
@@ -98,6 +112,46 @@ class SeededCylinderModel : public Model {
   std::size_t pcl_count(const Eigen::VectorXf& coeff, double threshold) const {
     return Model::countWithinDistance(coeff, threshold);
   }
+
+ private:
+  struct Cell {
+    Eigen::Vector3d center;  // of its points' bounding box
+    double radius;           // farthest point from the centre
+    int begin, end;          // into by_cell_
+  };
+
+  // The model's points bucketed by cube of side `cell` (PointGrid), in cell order.
+  void build_cells(double cell) {
+    const pcl::Indices& indices = *indices_;
+    std::vector<float> xyz(3 * indices.size());
+    for (std::size_t k = 0; k < indices.size(); ++k) {
+      Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * k) = (*input_)[indices[k]].getVector3fMap();
+    }
+    PointGrid grid;
+    grid.build(xyz.data(), indices.size(), 3, cell);
+    by_cell_.clear();
+    for (std::uint32_t c = 0; c < grid.num_cells(); ++c) {
+      Cell out{Eigen::Vector3d::Zero(), 0.0, static_cast<int>(by_cell_.size()), 0};
+      Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
+      for (const int* k = grid.cell_begin(c); k != grid.cell_end(c); ++k) {
+        by_cell_.push_back(indices[static_cast<std::size_t>(*k)]);
+        const Eigen::Vector3d p = grid.point(static_cast<std::size_t>(*k)).cast<double>();
+        lo = lo.cwiseMin(p);
+        hi = hi.cwiseMax(p);
+      }
+      out.end = static_cast<int>(by_cell_.size());
+      out.center = 0.5 * (lo + hi);
+      for (int k = out.begin; k < out.end; ++k) {
+        const Eigen::Vector3d p =
+            (*input_)[by_cell_[static_cast<std::size_t>(k)]].getVector3fMap().cast<double>();
+        out.radius = std::max(out.radius, (p - out.center).norm());
+      }
+      cells_.push_back(out);
+    }
+  }
+
+  std::vector<Cell> cells_;
+  pcl::Indices by_cell_;
 };
 
 struct Cyl {
@@ -269,7 +323,9 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   for (const int k : plugin_support::even_sample(usable.size(), o.max_points)) {
     sample.push_back(usable[static_cast<std::size_t>(k)]);
   }
-  auto model = std::make_shared<SeededCylinderModel>(cloud, sample, seed);
+  // Cells of twice the distance threshold: about the shell's width, a few points per cell.
+  auto model =
+      std::make_shared<SeededCylinderModel>(cloud, sample, seed, 2.0 * o.distance_threshold);
   model->setInputNormals(normals);
   model->setNormalDistanceWeight(o.normal_distance_weight);
   model->setRadiusLimits(o.radius_min, o.radius_max);
@@ -425,7 +481,7 @@ bool fast_count_matches_pcl(const std::vector<Eigen::Vector3d>& points,
   }
   pcl::Indices all(points.size());
   std::iota(all.begin(), all.end(), 0);
-  SeededCylinderModel model(cloud, all, 1);
+  SeededCylinderModel model(cloud, all, 1, 2.0 * threshold);
   model.setInputNormals(cloud_normals);
   model.setNormalDistanceWeight(normal_distance_weight);
   bool same = true;
