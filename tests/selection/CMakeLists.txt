@@ -14,3 +14,9 @@ primgrasp_add_test(test_selection_real SOURCES test_selection_real.cpp
   LIBS primgrasp_core nlohmann_json::nlohmann_json Eigen3::Eigen LABELS selection)
 add_dependencies(test_selection_real pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
   pg_robot_parallel_gripper)
+
+# Not a test: per-point dump of one cluster's fits (diagnosis of the fit comparison).
+add_executable(selection_cluster_dump cluster_dump.cpp)
+target_link_libraries(selection_cluster_dump PRIVATE primgrasp_core pg_stage_segmentation
+  pg_stage_support_plane pg_stage_frame pg_stage_clustering pg_stage_filtering pg_stage_io)
+target_include_directories(selection_cluster_dump PRIVATE ${PROJECT_SOURCE_DIR}/core/src)

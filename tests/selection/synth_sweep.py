@@ -8,10 +8,13 @@ count of wrong classes per method. Objects: spheres, closed cylinders upright / 
 mugs with a handle, boxes at yaw 0-90, several sizes, positions and noise seeds -- not the
 objects asserted in tests/selection.
 
-usage: synth_sweep.py BUILD_DIR [WORK_DIR] [extra]
+usage: synth_sweep.py BUILD_DIR [WORK_DIR] [extra|containers]
   extra: instead, short wide closed cylinders (tins, closed "bowls") and more spheres
+  containers: instead, open and tapered containers as real mugs, cups, bowls and tins are
+    (issue 3): open cups and mugs with the inside visible, tapered open cups and bowls and
+    tapered closed tubs (triangle meshes written to WORK_DIR), wide tins with a short wall
 """
-import itertools, json, os, random, subprocess, sys
+import itertools, json, math, os, random, subprocess, sys
 
 build = sys.argv[1]
 work = sys.argv[2] if len(sys.argv) > 2 else "/tmp/primgrasp_synth_sweep"
@@ -45,7 +48,71 @@ def extra_objects():
     return objects
 
 
-objects = extra_objects() if len(sys.argv) > 3 and sys.argv[3] == "extra" else base_objects()
+def frustum_obj(path, r_bot, r_top, h, wall, closed, n=96):
+    """A tapered container, z up, base on z = 0: outer wall from radius r_bot to r_top, a flat
+    base; closed: a flat lid at z = h; open: an inner wall `wall` inside the outer one down to a
+    flat inside floor at z = wall, and a flat rim ring at z = h."""
+    V, F = [], []
+    def ring(r, z):
+        start = len(V)
+        V.extend((r * math.cos(2 * math.pi * k / n), r * math.sin(2 * math.pi * k / n), z)
+                 for k in range(n))
+        return start
+    def band(a, b):  # triangles between two rings
+        for k in range(n):
+            k2 = (k + 1) % n
+            F.extend([(a + k, a + k2, b + k2), (a + k, b + k2, b + k)])
+    def disc(start, z, up):
+        c = len(V)
+        V.append((0.0, 0.0, z))
+        for k in range(n):
+            k2 = (k + 1) % n
+            F.append((c, start + k, start + k2) if up else (c, start + k2, start + k))
+    outer_bot, outer_top = ring(r_bot, 0.0), ring(r_top, h)
+    band(outer_bot, outer_top)
+    disc(outer_bot, 0.0, False)
+    if closed:
+        disc(outer_top, h, True)
+    else:
+        inner = lambda z: r_bot + (r_top - r_bot) * z / h - wall
+        inner_top, inner_bot = ring(inner(h), h), ring(inner(wall), wall)
+        band(outer_top, inner_top)
+        band(inner_top, inner_bot)
+        disc(inner_bot, wall, True)
+    with open(path, "w") as f:
+        f.writelines("v %.6f %.6f %.6f\n" % v for v in V)
+        f.writelines("f %d %d %d\n" % (a + 1, b + 1, c + 1) for (a, b, c) in F)
+    return path
+
+
+def container_objects():
+    objects = []
+    for (r, h, wall, yaw) in ((0.036, 0.095, 0.003, 0), (0.04, 0.10, 0.004, 0),
+                              (0.033, 0.085, 0.002, 0), (0.045, 0.11, 0.003, 0)):
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
+                                     "open_top": True, "wall": wall}))
+    for (r, h, d) in ((0.04, 0.095, 90), (0.037, 0.09, 30)):
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
+                                     "open_top": True, "wall": 0.004,
+                                     "handle": {"direction_deg": d, "reach": 0.028, "tube": 0.006}}))
+    # tapered (radius at the base, at the top, height, wall; wall 0 = closed tub)
+    for k, (rb, rt, h, wall) in enumerate(((0.030, 0.038, 0.095, 0.003), (0.028, 0.040, 0.10, 0.003),
+                                           (0.034, 0.040, 0.085, 0.004), (0.045, 0.075, 0.06, 0.004),
+                                           (0.035, 0.060, 0.05, 0.004), (0.05, 0.08, 0.07, 0.005),
+                                           (0.040, 0.050, 0.08, 0.0), (0.06, 0.07, 0.06, 0.0))):
+        name = "%s_D%.0f-%.0f_h%.0f%s.obj" % ("tub" if wall == 0.0 else "open", 2000 * rb,
+                                               2000 * rt, 1000 * h,
+                                               "" if wall == 0.0 else "_w%.0f" % (1000 * wall))
+        path = frustum_obj(os.path.join(work, name), rb, rt, h, wall, wall == 0.0)
+        objects.append(("cylinder", {"type": "mesh", "file": path, "class": "cylinder",
+                                     "yaw_deg": 0}))
+    for (r, h) in ((0.095, 0.065), (0.09, 0.05), (0.075, 0.06)):
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h}))
+    return objects
+
+
+which = sys.argv[3] if len(sys.argv) > 3 else ""
+objects = {"extra": extra_objects, "containers": container_objects}.get(which, base_objects)()
 
 def config(method):
     path = os.path.join(work, method + ".yaml")
@@ -55,6 +122,7 @@ def config(method):
 
 methods = ("paper", "compare")
 wrong = {m: 0 for m in methods}
+gaps = []  # compare: the right primitive's explained minus the best wrong one's (fitted ones)
 print("| object | Delta | band | paper | compare | explained |")
 print("|---|---|---|---|---|---|")
 for k, (truth, obj) in enumerate(objects):
@@ -76,8 +144,13 @@ for k, (truth, obj) in enumerate(objects):
         if got != truth:
             wrong[m] += 1
     o = row["compare"][1]
+    ex = o.get("explained") or {}
+    others = [v for name, v in ex.items() if name != truth and v >= 0.0]
+    if ex.get(truth, -1.0) >= 0.0 and others:
+        gaps.append(ex[truth] - max(others))
     expl = ", ".join("%s %.2f" % kv for kv in (o.get("explained") or {}).items())
-    desc = "%s %s" % (truth, {k: v for k, v in obj.items() if k not in ("type", "position")})
+    desc = "%s %s" % (truth, {k: (os.path.basename(v) if k == "file" else v)
+                              for k, v in obj.items() if k not in ("type", "position", "class")})
     mark = lambda m: row[m][0] if row[m][0] == truth else "**%s**" % row[m][0]
     delta = o.get("delta")
     print("| %s | %.3f | %s | %s | %s | %s |" % (desc, float("nan") if delta is None else delta,
@@ -85,3 +158,7 @@ for k, (truth, obj) in enumerate(objects):
 print()
 for m in methods:
     print("wrong class, method %s: %d of %d" % (m, wrong[m], len(objects)))
+if gaps:
+    gaps.sort()
+    print("compare, right minus best wrong explained: min %.3f, median %.3f" %
+          (gaps[0], gaps[len(gaps) // 2]))

@@ -1,8 +1,8 @@
 // Issue 3's real-data selection targets (evaluation only: nothing was tuned on these clouds).
 // Each test runs the whole Detector at the default config on a shipped scene and prints the
-// figures ([real] lines); it skips when ../shared/data is absent. Targets that the current
-// selection misses stay asserted in a DISABLED_ test (run with --gtest_also_run_disabled_tests)
-// instead of being weakened. PRIMGRASP_SELECTION_METHOD=paper runs the same tests with the
+// figures ([real] lines); it skips when ../shared/data is absent. A target the selection
+// misses would stay asserted in a DISABLED_ test (run with --gtest_also_run_disabled_tests)
+// instead of being weakened; today all are met. PRIMGRASP_SELECTION_METHOD=paper runs the same tests with the
 // paper's Table I selection (the "before" figures of docs/primitives.md).
 #include <algorithm>
 #include <cmath>
@@ -203,11 +203,10 @@ TEST(RealSelection, MosdBoxScenesAreBoxes) {
   EXPECT_GE(s.right, 0.9 * s.evaluated);  // issue 3: at least 90%
 }
 
-// MISSED (measured at the defaults, compare: 9 of 12; paper: see docs/primitives.md): two large
-// objects whose cylinder explains only 0.02-0.05 more than their box stay in the box band, and one
-// is under-segmented (IoU 0.42). Kept at the issue's target, disabled so the suite passes; run
-// with --gtest_also_run_disabled_tests.
-TEST(RealSelection, DISABLED_MosdCylindricScenesAreCylinders) {
+// Measured at the defaults (compare): 11 of 12. The miss, learn36 object 4, is split by the
+// clustering into two clusters of ~5500 points each (IoU 0.42), a segmentation miss; both are
+// cylinders. Before the cylinder's fit hypotheses (docs/primitives-cylinder.md) it was 9 of 12.
+TEST(RealSelection, MosdCylindricScenesAreCylinders) {
   if (!have_mosd()) GTEST_SKIP() << "shared data missing: " << kScenes / "mosd";
   const MosdScore s =
       score_mosd({"learn33.pcd", "learn36.pcd", "learn39.pcd", "learn42.pcd"}, "cylinder");

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -117,6 +118,141 @@ std::vector<int> collect_inliers(const std::vector<Eigen::Vector3d>& pts,
     inliers.push_back(static_cast<int>(i));
   }
   return inliers;
+}
+
+// How many of `candidates` lie on the closed cylinder: the wall inliers (collect_inliers) plus
+// the points on a cap (within `threshold` of the plane through either end of the wall inliers,
+// inside the radius). A short tin or bowl seen from above shows more lid than wall.
+std::size_t on_solid_count(const std::vector<Eigen::Vector3d>& pts,
+                           const pcl::PointCloud<pcl::Normal>& normals, const Cyl& c,
+                           double threshold, const std::vector<int>& candidates) {
+  const std::vector<int> wall = collect_inliers(pts, normals, c, threshold, candidates);
+  double t_lo = INFINITY, t_hi = -INFINITY;
+  for (int i : wall) {
+    const double t = (pts[i] - c.point).dot(c.axis);
+    t_lo = std::min(t_lo, t);
+    t_hi = std::max(t_hi, t);
+  }
+  std::vector<int> rest;
+  std::set_difference(candidates.begin(), candidates.end(), wall.begin(), wall.end(),
+                      std::back_inserter(rest));
+  std::size_t on_solid = wall.size();
+  for (int i : rest) {
+    const double t = (pts[i] - c.point).dot(c.axis);
+    if ((std::abs(t - t_hi) <= threshold || std::abs(t - t_lo) <= threshold) &&
+        surface_distance(c, pts[i]) <= threshold) {
+      ++on_solid;
+    }
+  }
+  return on_solid;
+}
+
+// Least-squares circle of the points projected on the plane normal to `axis` (algebraic fit,
+// refitted 5 times on the points within max(threshold / 2, 2.5 x the median residual)): the
+// cylinder about `axis` through every wall point, not the part RANSAC settled on. False when
+// fewer than 10 points or the radius is outside the limits.
+bool circle_about_axis(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& wall,
+                       const Eigen::Vector3d& axis, const CylinderOptions& o, Cyl& out) {
+  const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+  std::vector<Eigen::Vector2d> flat;
+  for (int i : wall) flat.emplace_back(pts[i].dot(u), pts[i].dot(v));
+  std::vector<Eigen::Vector2d> use = flat;
+  Eigen::Vector2d centre = Eigen::Vector2d::Zero();
+  double radius = 0.0;
+  for (int round = 0; round < 6; ++round) {
+    if (use.size() < 10) return false;
+    Eigen::MatrixXd M(use.size(), 3);
+    Eigen::VectorXd b(use.size());
+    for (std::size_t i = 0; i < use.size(); ++i) {
+      M.row(static_cast<Eigen::Index>(i)) << 2 * use[i].x(), 2 * use[i].y(), 1.0;
+      b(static_cast<Eigen::Index>(i)) = use[i].squaredNorm();
+    }
+    const Eigen::Vector3d x = M.colPivHouseholderQr().solve(b);
+    centre = x.head<2>();
+    radius = std::sqrt(std::max(0.0, x(2) + centre.squaredNorm()));
+    std::vector<double> res;
+    for (const Eigen::Vector2d& q : flat) res.push_back(std::abs((q - centre).norm() - radius));
+    std::vector<double> sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double keep = std::max(0.5 * o.distance_threshold, 2.5 * sorted[sorted.size() / 2]);
+    use.clear();
+    for (std::size_t i = 0; i < flat.size(); ++i) {
+      if (res[i] <= keep) use.push_back(flat[i]);
+    }
+  }
+  if (!(std::isfinite(radius) && radius >= o.radius_min && radius <= o.radius_max)) return false;
+  double along = 0.0;
+  for (int i : wall) along += pts[i].dot(axis);
+  along /= static_cast<double>(wall.size());
+  out = Cyl{centre.x() * u + centre.y() * v + along * axis, axis, radius};
+  return out.finite();
+}
+
+// Two more hypotheses beside the RANSAC + LM one (docs/primitives-cylinder.md, "Hypotheses"),
+// the one with the most points on the closed solid (on_solid_count over `sample`) kept:
+// - the circle about the same axis through every wall point (normal within 60 deg of the
+//   radial plane), refined by LM: RANSAC can settle on the front wall alone and leave the far
+//   wall of an open cup, seen through the opening, inside the solid;
+// - the axis of a visible cap (the normal of the trimmed least-squares plane of the points whose
+//   normal is within 20 deg of the axis, when they are at least 10% of the sample) with its circle: a
+//   short wall seen over a part of its arc fixes the axis less well than the lid.
+void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
+                     const pcl::PointCloud<pcl::Normal>& normals, const CylinderOptions& o,
+                     const std::vector<int>& sample, Cyl& c) {
+  auto wall_points = [&](const Eigen::Vector3d& axis) {
+    std::vector<int> w;
+    for (int i : sample) {
+      const Eigen::Vector3d n = normals[i].getNormalVector3fMap().cast<double>();
+      if (n.allFinite() && std::abs(n.normalized().dot(axis)) < std::cos(M_PI / 6)) w.push_back(i);
+    }
+    return w;
+  };
+  std::size_t best = on_solid_count(pts, normals, c, o.distance_threshold, sample);
+  const Cyl start = c;
+  auto consider = [&](const Cyl& h) {
+    const std::size_t s = on_solid_count(pts, normals, h, o.distance_threshold, sample);
+    if (s > best) best = s, c = h;
+  };
+  Cyl h;
+  if (circle_about_axis(pts, wall_points(start.axis), start.axis, o, h)) {
+    for (int round = 0; round < 2; ++round) {
+      const std::vector<int> in = collect_inliers(pts, normals, h, o.distance_threshold, sample);
+      if (in.size() < 7 || !refine(pts, in, o, h)) break;
+    }
+    consider(h);
+  }
+  std::vector<int> cap;
+  for (int i : sample) {
+    const Eigen::Vector3d n = normals[i].getNormalVector3fMap().cast<double>();
+    if (n.allFinite() && std::abs(n.normalized().dot(start.axis)) > std::cos(M_PI / 9)) {
+      cap.push_back(i);
+    }
+  }
+  if (cap.size() < 10 || cap.size() * 10 < sample.size()) return;
+  // Least-squares plane of the cap points, refitted 5 times on those within
+  // max(threshold / 2, 2.5 x the median distance) of it: the lid, not a handle's top beside it.
+  Eigen::Vector3d axis = start.axis;
+  std::vector<int> use = cap;
+  for (int round = 0; round < 6 && use.size() >= 10; ++round) {
+    Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+    for (int i : use) mean += pts[i];
+    mean /= static_cast<double>(use.size());
+    Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+    for (int i : use) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
+    axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
+    std::vector<double> res;
+    for (int i : cap) res.push_back(std::abs((pts[i] - mean).dot(axis)));
+    std::vector<double> sorted = res;
+    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+    const double keep = std::max(0.5 * o.distance_threshold, 2.5 * sorted[sorted.size() / 2]);
+    use.clear();
+    for (std::size_t k = 0; k < cap.size(); ++k) {
+      if (res[k] <= keep) use.push_back(cap[k]);
+    }
+  }
+  if (!axis.allFinite()) return;
+  if (axis.dot(start.axis) < 0) axis = -axis;
+  if (circle_about_axis(pts, wall_points(axis), axis.normalized(), o, h)) consider(h);
 }
 
 // Degrees of the circumference covered by the inliers, in 10-degree bins.
@@ -266,49 +402,42 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   }
   std::vector<int> all(n);
   std::iota(all.begin(), all.end(), 0);
-  inliers = collect_inliers(pts, *normals, c, o.distance_threshold, all);
-
-  if (inliers.size() < static_cast<std::size_t>(kMinPoints)) {
-    result.status = error(Status::Code::kNoModel,
-                          std::to_string(inliers.size()) + " inliers after refinement, need " +
-                              std::to_string(kMinPoints));
-    return result;
-  }
-  // The share of the cluster on the closed cylinder: the wall inliers plus the points on a cap
-  // (within the threshold of the plane through either end of the wall inliers, inside the
-  // radius). A short tin or bowl seen from above shows more lid than wall, so counting the wall
-  // alone rejected every such can (synthetic Ø90-160 x 40-80 mm: 25-37% wall inliers).
-  double t_lo = INFINITY, t_hi = -INFINITY;
-  for (int i : inliers) {
-    const double t = (pts[i] - c.point).dot(c.axis);
-    t_lo = std::min(t_lo, t);
-    t_hi = std::max(t_hi, t);
-  }
-  std::vector<char> on_wall(n, 0);
-  for (int i : inliers) on_wall[i] = 1;
-  std::size_t on_solid = inliers.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    if (on_wall[i]) continue;
-    const double t = (pts[i] - c.point).dot(c.axis);
-    const double thr = o.distance_threshold;
-    if ((std::abs(t - t_hi) <= thr || std::abs(t - t_lo) <= thr) &&
-        surface_distance(c, pts[i]) <= thr) {
-      ++on_solid;
+  // The plugin's acceptance on every point: enough inliers, enough of the cluster on the closed
+  // cylinder, wall or cap (on_solid_count: counting the wall alone rejected every short tin or
+  // bowl, synthetic Ø90-160 x 40-80 mm: 25-37% wall), and enough of the circumference.
+  auto accept = [&](const Cyl& h, std::vector<int>& in) {
+    in = collect_inliers(pts, *normals, h, o.distance_threshold, all);
+    if (in.size() < static_cast<std::size_t>(kMinPoints)) {
+      return error(Status::Code::kNoModel, std::to_string(in.size()) +
+                                               " inliers after refinement, need " +
+                                               std::to_string(kMinPoints));
     }
-  }
-  const double ratio = static_cast<double>(on_solid) / static_cast<double>(n);
-  if (ratio < o.min_inlier_ratio) {
-    result.status = error(Status::Code::kNoModel,
-                          fmt("%.0f%% of the points are on the cylinder (wall or cap), need %.0f%%",
-                              100 * ratio, 100 * o.min_inlier_ratio));
-    return result;
-  }
-  const double arc = arc_coverage_deg(pts, inliers, c);
-  if (arc < o.min_arc_deg) {
-    result.status = error(Status::Code::kNoModel,
-                          fmt("inliers cover %.0f deg of the circumference, need %.0f deg", arc,
-                              o.min_arc_deg));
-    return result;
+    const double ratio = static_cast<double>(on_solid_count(pts, *normals, h,
+                                                            o.distance_threshold, all)) /
+                         static_cast<double>(n);
+    if (ratio < o.min_inlier_ratio) {
+      return error(Status::Code::kNoModel,
+                   fmt("%.0f%% of the points are on the cylinder (wall or cap), need %.0f%%",
+                       100 * ratio, 100 * o.min_inlier_ratio));
+    }
+    const double arc = arc_coverage_deg(pts, in, h);
+    if (arc < o.min_arc_deg) {
+      return error(Status::Code::kNoModel,
+                   fmt("inliers cover %.0f deg of the circumference, need %.0f deg", arc,
+                       o.min_arc_deg));
+    }
+    return Status::Ok();
+  };
+  result.status = accept(c, inliers);
+  if (!result.status.ok()) return result;
+  // The other hypotheses only improve the description of a cylinder the plugin accepted; they
+  // never accept a cluster it rejected (a box's two faces hold a large circle, and the box's own
+  // solid is not always the better description). Kept only if accepted too.
+  const Cyl ransac_lm = c;
+  best_hypothesis(pts, *normals, o, sample_points, c);
+  if (!accept(c, inliers).ok()) {
+    c = ransac_lm;
+    result.status = accept(c, inliers);
   }
 
   // Axis sign: up when upright; for a lateral cylinder its horizontal part points to +X
