@@ -195,6 +195,64 @@ Cluster mug(double handle_yaw_deg, double noise, std::uint64_t seed = 3) {
   return sample_cylinder({0.0, 0.0, 0.05}, Eigen::Vector3d::UnitZ(), 0.04, 0.10, o, h);
 }
 
+// A tapered tub with a lid (radius r_bot at the base to r_top at the lid, height h, upright),
+// 2.5D from the paper's view: the wall's normals lean by the taper.
+Cluster sample_tapered_tub(const Eigen::Vector2d& xy, double r_bot, double r_top, double h,
+                           const SampleOptions& o) {
+  std::mt19937_64 rng(o.seed);
+  Cluster c;
+  const double lean = std::atan2(r_top - r_bot, h);
+  const int n_t = static_cast<int>(h / o.spacing);
+  for (int i = 0; i <= n_t; ++i) {
+    const double z = h * i / n_t, r = r_bot + (r_top - r_bot) * z / h;
+    const int n_phi = static_cast<int>(2 * M_PI * r / o.spacing);
+    for (int j = 0; j < n_phi; ++j) {
+      const double phi = 2 * M_PI * j / n_phi;
+      const Eigen::Vector3d radial(std::cos(phi), std::sin(phi), 0.0);
+      const Eigen::Vector3d n = std::cos(lean) * radial - std::sin(lean) * Eigen::Vector3d::UnitZ();
+      testing::detail::add_if_visible(Eigen::Vector3d(xy.x(), xy.y(), z) + r * radial, n, o, rng, c);
+    }
+  }
+  const int n_r = static_cast<int>(r_top / o.spacing);
+  for (int i = 0; i <= n_r; ++i) {
+    const double rr = r_top * i / n_r;
+    const int n_phi = std::max(1, static_cast<int>(2 * M_PI * rr / o.spacing));
+    for (int j = 0; j < n_phi; ++j) {
+      const double phi = 2 * M_PI * j / n_phi;
+      testing::detail::add_if_visible(
+          Eigen::Vector3d(xy.x() + rr * std::cos(phi), xy.y() + rr * std::sin(phi), h),
+          Eigen::Vector3d::UnitZ(), o, rng, c);
+    }
+  }
+  return c;
+}
+
+// Issue 3 (primitives-cylinder.md, Fit step 5b): on a short tapered wall seen from one side the
+// wall-only axis leans toward the visible side and the lid falls off the cap; the cap's axis
+// hypothesis keeps the lid on the solid. The closed solid then explains >= 90% of the cluster
+// (the lid is ~half of it; the wall, tapered 9.5 deg, lies within the 5 mm tolerance over most
+// of its 60 mm) and the axis is within the 3 deg of the other cylinder tests.
+TEST_F(CylinderTest, TaperedTubKeepsItsLidOnTheCap) {
+  for (const double noise : {0.0005, 0.001}) {
+    SampleOptions o;
+    o.noise = noise;
+    o.seed = 11;
+    const Cluster c = sample_tapered_tub({0.05, -0.02}, 0.06, 0.07, 0.06, o);
+    const FitResult fit = cylinder->fit(c, context);
+    ASSERT_TRUE(fit.status.ok()) << fit.status.message;
+    const double axis = angle_deg(vec3_param(fit.model, "axis"), Eigen::Vector3d::UnitZ());
+    const std::vector<double> d = cylinder->surface_distances(fit.model, c.points);
+    ASSERT_EQ(d.size(), c.points.size());
+    const double explained =
+        static_cast<double>(std::count_if(d.begin(), d.end(), [](double v) { return v <= 0.005; })) /
+        static_cast<double>(d.size());
+    std::printf("[figures] tapered tub Ø120-140 x 60, noise %.1f mm: axis %.2f deg, explained %.3f\n",
+                1e3 * noise, axis, explained);
+    EXPECT_LE(axis, kAxisTolDeg);
+    EXPECT_GE(explained, 0.9);
+  }
+}
+
 TEST_F(CylinderTest, MugHandleIsAProtrusion) {
   Worst w;
   for (const Pose& pose : kPoses) {
