@@ -210,7 +210,8 @@ Cluster sample_tapered_tub(const Eigen::Vector2d& xy, double r_bot, double r_top
       const double phi = 2 * M_PI * j / n_phi;
       const Eigen::Vector3d radial(std::cos(phi), std::sin(phi), 0.0);
       const Eigen::Vector3d n = std::cos(lean) * radial - std::sin(lean) * Eigen::Vector3d::UnitZ();
-      testing::detail::add_if_visible(Eigen::Vector3d(xy.x(), xy.y(), z) + r * radial, n, o, rng, c);
+      const Eigen::Vector3d p = Eigen::Vector3d(xy.x(), xy.y(), z) + r * radial;
+      testing::detail::add_if_visible(p, n, o, rng, c);
     }
   }
   const int n_r = static_cast<int>(r_top / o.spacing);
@@ -243,11 +244,10 @@ TEST_F(CylinderTest, TaperedTubKeepsItsLidOnTheCap) {
     const double axis = angle_deg(vec3_param(fit.model, "axis"), Eigen::Vector3d::UnitZ());
     const std::vector<double> d = cylinder->surface_distances(fit.model, c.points);
     ASSERT_EQ(d.size(), c.points.size());
-    const double explained =
-        static_cast<double>(std::count_if(d.begin(), d.end(), [](double v) { return v <= 0.005; })) /
-        static_cast<double>(d.size());
-    std::printf("[figures] tapered tub Ø120-140 x 60, noise %.1f mm: axis %.2f deg, explained %.3f\n",
-                1e3 * noise, axis, explained);
+    const auto within = std::count_if(d.begin(), d.end(), [](double v) { return v <= 0.005; });
+    const double explained = static_cast<double>(within) / static_cast<double>(d.size());
+    std::printf("[figures] tapered tub Ø120-140 x 60, noise %.1f mm: axis %.2f deg, "
+                "explained %.3f\n", 1e3 * noise, axis, explained);
     EXPECT_LE(axis, kAxisTolDeg);
     EXPECT_GE(explained, 0.9);
   }

@@ -12,7 +12,8 @@ usage: synth_sweep.py BUILD_DIR [WORK_DIR] [extra|containers]
   extra: instead, short wide closed cylinders (tins, closed "bowls") and more spheres
   containers: instead, open and tapered containers as real mugs, cups, bowls and tins are
     (issue 3): open cups and mugs with the inside visible, tapered open cups and bowls and
-    tapered closed tubs (triangle meshes written to WORK_DIR), wide tins with a short wall
+    tapered closed tubs (triangle meshes written to WORK_DIR), wide tins with a short wall,
+    tape rolls (tubes) lying flat and on their edge
 """
 import itertools, json, math, os, random, subprocess, sys
 
@@ -108,6 +109,12 @@ def container_objects():
                                      "yaw_deg": 0}))
     for (r, h) in ((0.095, 0.065), (0.09, 0.05), (0.075, 0.06)):
         objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h}))
+    # tape rolls (tubes): lying flat and standing on their edge
+    for (r, ri, h) in ((0.05, 0.038, 0.05), (0.045, 0.036, 0.025)):
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
+                                     "inner_radius": ri}))
+        objects.append(("cylinder", {"type": "cylinder", "radius": r, "height": h,
+                                     "inner_radius": ri, "pose": "lateral", "yaw_deg": 30}))
     return objects
 
 

@@ -188,14 +188,14 @@ bool circle_about_axis(const std::vector<Eigen::Vector3d>& pts, const std::vecto
   return out.finite();
 }
 
-// Two more hypotheses beside the RANSAC + LM one (docs/primitives-cylinder.md, "Hypotheses"),
+// Two more hypotheses beside the RANSAC + LM one (docs/primitives-cylinder.md, Fit step 5b),
 // the one with the most points on the closed solid (on_solid_count over `sample`) kept:
 // - the circle about the same axis through every wall point (normal within 60 deg of the
 //   radial plane), refined by LM: RANSAC can settle on the front wall alone and leave the far
 //   wall of an open cup, seen through the opening, inside the solid;
-// - the axis of a visible cap (the normal of the trimmed least-squares plane of the points whose
-//   normal is within 20 deg of the axis, when they are at least 10% of the sample) with its circle: a
-//   short wall seen over a part of its arc fixes the axis less well than the lid.
+// - the axis of a visible cap (the normal of the trimmed least-squares plane of the points
+//   whose normal is within 20 deg of the axis, when they are at least 10% of the sample) with
+//   its circle: a short wall seen over part of its arc fixes the axis less well than a lid.
 void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
                      const pcl::PointCloud<pcl::Normal>& normals, const CylinderOptions& o,
                      const std::vector<int>& sample, Cyl& c) {
@@ -230,7 +230,7 @@ void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
   }
   if (cap.size() < 10 || cap.size() * 10 < sample.size()) return;
   // Least-squares plane of the cap points, refitted 5 times on those within
-  // max(threshold / 2, 2.5 x the median distance) of it: the lid, not a handle's top beside it.
+  // max(threshold / 2, 2.5 x the median distance) of it: the lid, not other up-facing points.
   Eigen::Vector3d axis = start.axis;
   std::vector<int> use = cap;
   for (int round = 0; round < 6 && use.size() >= 10; ++round) {
