@@ -1,7 +1,9 @@
 #include "primgrasp/detector.h"
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
+#include <exception>
 #include <utility>
 
 #include "primgrasp/error.h"
@@ -61,104 +63,110 @@ struct Detector::Impl {
     return out;
   }
 
+  // One fit of selection.method compare's candidates, or the band's only fit: the work item of
+  // the detector's phase B (below), independent of every other.
+  struct FitItem {
+    FitResult fit;
+    double explained = -1.0;  // compare: the fraction within fit_tolerance; -1: fit failed
+    bool takes_part = true;   // compare: false when the primitive gives no distances
+    double fit_ms = 0.0, compare_ms = 0.0;
+    std::exception_ptr error;  // rethrown in phase C where the serial loop would have met it
+  };
+
   // selection.method compare (docs/primitives.md): fit each candidate on the whole cluster
   // (each plugin bounds its own cost: the in-tree fits run RANSAC and the refinement on a fixed
-  // point budget), score it by the fraction of the cluster within fit_tolerance of its solid
-  // (Primitive::surface_distances; -1 when the fit fails) and return the index into `cands` of
-  // the winner: the band's primitive (cands[0]) unless another explains more than fit_margin
-  // more, or the band's fit fails and another's does not. The fits (FitContext::for_comparison)
-  // are kept in `fits`, one per candidate: the winner's is completed, not fitted twice. A
-  // primitive without distances does not take part (and when it is the band's, its band
-  // decides).
-  int compare_fits(const Cluster& cluster, const std::vector<int>& cands,
-                   const FitContext& context, DetectedObject& object,
-                   std::vector<FitResult>& fits, std::vector<StageTiming>& timings) const {
-    fits.assign(cands.size(), FitResult{});
-    FitContext compared = context;
-    compared.for_comparison = true;
+  // point budget) and score it by the fraction of the cluster within fit_tolerance of its solid
+  // (Primitive::surface_distances; -1 when the fit fails). `compared` sets
+  // FitContext::for_comparison: the winner's fit is completed later, not fitted twice.
+  void run_fit(const Cluster& cluster, const Primitive& primitive, const FitContext& context,
+               bool compared, FitItem& item) const {
+    try {
+      FitContext ctx = context;
+      ctx.for_comparison = compared;
+      auto t0 = Clock::now();
+      item.fit = primitive.fit(cluster, ctx);
+      item.fit_ms = ms_since(t0);
+      if (!compared) return;
+      t0 = Clock::now();
+      if (item.fit.status.ok()) {
+        const std::vector<double> d = primitive.surface_distances(item.fit.model, cluster.points);
+        if (d.size() != cluster.points.size()) {  // does not take part
+          item.takes_part = false;
+        } else {
+          const auto within = std::count_if(d.begin(), d.end(), [&](double v) {
+            return v <= config.selection.fit_tolerance;
+          });
+          item.explained = static_cast<double>(within) / static_cast<double>(d.size());
+        }
+      }
+      item.compare_ms = ms_since(t0);
+    } catch (...) {
+      item.error = std::current_exception();
+    }
+  }
+
+  // The decision of selection.method compare over the candidates' fit items, in candidate
+  // order as if they had been fitted one after another: the winner is the band's primitive
+  // (cands[0]) unless another explains more than fit_margin more, or the band's fit fails and
+  // another's does not. A primitive without distances does not take part (and when it is the
+  // band's, its band decides and the later candidates count as not run). Returns the index into
+  // `cands` of the winner; fills object.explained and the stage times in that order.
+  int decide(const std::vector<int>& cands, std::vector<FitItem>& items, DetectedObject& object,
+             std::vector<StageTiming>& timings) const {
     int best = 0;
     double best_explained = -1.0;
     for (std::size_t c = 0; c < cands.size(); ++c) {
-      const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[c])];
-      auto t0 = Clock::now();
-      fits[c] = primitive.fit(cluster, compared);
-      add_time(timings, "fit_" + primitive.type(), ms_since(t0));
-      t0 = Clock::now();
-      double explained = -1.0;
-      if (fits[c].status.ok()) {
-        const std::vector<double> d = primitive.surface_distances(fits[c].model, cluster.points);
-        if (d.size() != cluster.points.size()) {  // does not take part
-          add_time(timings, "selection_compare", ms_since(t0));
-          if (c == 0) break;
-          continue;
-        }
-        const auto within = std::count_if(d.begin(), d.end(), [&](double v) {
-          return v <= config.selection.fit_tolerance;
-        });
-        explained = static_cast<double>(within) / static_cast<double>(d.size());
+      FitItem& item = items[c];
+      if (item.error) std::rethrow_exception(item.error);
+      const std::string& type = primitives[static_cast<std::size_t>(cands[c])]->type();
+      add_time(timings, "fit_" + type, item.fit_ms);
+      if (!item.takes_part) {
+        add_time(timings, "selection_compare", item.compare_ms);
+        if (c == 0) break;
+        continue;
       }
-      object.explained.emplace_back(primitive.type(), explained);
-      add_time(timings, "selection_compare", ms_since(t0));
+      object.explained.emplace_back(type, item.explained);
+      add_time(timings, "selection_compare", item.compare_ms);
       if (c == 0) {
-        best_explained = explained;
-      } else if (explained >= 0.0 &&
+        best_explained = item.explained;
+      } else if (item.explained >= 0.0 &&
                  (best_explained < 0.0 ||
-                  explained > best_explained + config.selection.fit_margin)) {
+                  item.explained > best_explained + config.selection.fit_margin)) {
         best = static_cast<int>(c);
-        best_explained = explained;
+        best_explained = item.explained;
       }
     }
     return best;
   }
 
-  // Steps 5 and 6 of the pipeline for one cluster (Sec. IV).
-  void detect_object(const Cluster& cluster, DetectedObject& object,
-                     std::vector<StageTiming>& timings) const {
-    auto t0 = Clock::now();
-    const internal::SurfaceVariation sv =
-        internal::surface_variation(cluster.points, config.selection);
-    add_time(timings, "selection", ms_since(t0));
-    object.delta = sv.delta;
-    if (!sv.status.ok()) {
-      object.no_primitive_reason = "selection: " + sv.status.message;
-      return;
-    }
-    const int chosen = internal::select_band(bands, sv.delta);
-    if (chosen < 0) {
-      object.no_primitive_reason = "no primitive claims delta " + std::to_string(sv.delta);
-      return;
-    }
-    object.band = bands[static_cast<std::size_t>(chosen)].first;
-
-    FitContext context;
-    context.seed = config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
-    int best = 0;  // index into `cands`; the band's primitive first
-    const std::vector<int> cands = candidates(chosen);
-    const Primitive* chosen_primitive = primitives[static_cast<std::size_t>(cands[0])].get();
+  // Phase C for one object, once all its fit items are done: the decision (compare), the
+  // winner's completion (Primitive::complete) and the grasps (Sec. IV-B).
+  void finish_object(const Cluster& cluster, const std::vector<int>& cands,
+                     const FitContext& context, std::vector<FitItem>& items,
+                     DetectedObject& object, std::vector<StageTiming>& timings) const {
+    int best = 0;
     FitResult fit;
     if (cands.size() > 1) {
-      std::vector<FitResult> fits;
-      best = compare_fits(cluster, cands, context, object, fits, timings);
-      chosen_primitive = primitives[static_cast<std::size_t>(cands[best])].get();
-      fit = std::move(fits[static_cast<std::size_t>(best)]);
-      if (fit.status.ok()) {  // what only the winner needs (Primitive::complete)
-        t0 = Clock::now();
-        fit.status = chosen_primitive->complete(fit.model, cluster, context);
-        add_time(timings, "fit_" + chosen_primitive->type(), ms_since(t0));
-      }
+      best = decide(cands, items, object, timings);
+      fit = std::move(items[static_cast<std::size_t>(best)].fit);
     } else {
-      t0 = Clock::now();
-      fit = chosen_primitive->fit(cluster, context);
-      add_time(timings, "fit_" + chosen_primitive->type(), ms_since(t0));
+      if (items[0].error) std::rethrow_exception(items[0].error);
+      fit = std::move(items[0].fit);
     }
-    const Primitive& primitive = *chosen_primitive;
+    const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[best])];
+    if (cands.size() > 1 && fit.status.ok()) {  // what only the winner needs
+      const auto t0 = Clock::now();
+      fit.status = primitive.complete(fit.model, cluster, context);
+      add_time(timings, "fit_" + primitive.type(), ms_since(t0));
+    } else if (cands.size() == 1) {
+      add_time(timings, "fit_" + primitive.type(), items[0].fit_ms);
+    }
     if (!fit.status.ok()) {
       object.no_primitive_reason = primitive.type() + " fit failed (" +
                                    to_string(fit.status.code) + "): " + fit.status.message;
       return;
     }
-
-    t0 = Clock::now();
+    const auto t0 = Clock::now();
     object.grasps = primitive.grasp_strategy().generate(fit.model, cluster, *robot);
     add_time(timings, "grasps", ms_since(t0));
     object.primitive = std::move(fit.model);
@@ -183,8 +191,19 @@ Detector& Detector::operator=(Detector&&) noexcept = default;
 
 const DeploymentConfig& Detector::config() const { return impl_->config; }
 
+// Three phases, each a parallel_for over small items on config.threads threads (default 1: in
+// order on this thread), every item writing its own slot, the results reduced in a fixed order,
+// so the Detection does not depend on the thread count or the schedule (docs/architecture.md):
+//  A. per raw cluster, largest first: outlier removal, MLS and the surface variation (Eq. 1-5);
+//  B. per (object, candidate primitive): its fit and compare score; the thread that finishes an
+//     object's last fit goes on with C for that object;
+//  C. per object: the decision, completion and grasps.
+// The serial part is segment_prefix (validation .. clustering) and the bookkeeping between A
+// and B (ids by size, bands, candidates).
 Detection Detector::detect(const PointCloud& cloud, const std::string& source_path) const {
   const auto t_start = Clock::now();
+  const Impl& im = *impl_;
+  const int threads = im.config.threads;
   Detection detection;
   detection.input.path = source_path;
   detection.input.points = cloud.size();
@@ -192,31 +211,115 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   detection.input.width = cloud.width;
   detection.input.height = cloud.height;
 
-  internal::SceneSegmentation scene = internal::segment_scene(cloud, impl_->config);
+  internal::ScenePrefix prefix = internal::segment_prefix(cloud, im.config);
+  const std::size_t num_raw = prefix.raw.size();
+
+  // Phase A. Items by raw point count, largest first (their cost grows with it), so that the
+  // last item to finish is a small one.
+  std::vector<std::size_t> order_a(num_raw);
+  for (std::size_t k = 0; k < num_raw; ++k) order_a[k] = k;
+  std::stable_sort(order_a.begin(), order_a.end(), [&](std::size_t a, std::size_t b) {
+    return prefix.raw[a].size() > prefix.raw[b].size();
+  });
+  std::vector<Cluster> filtered(num_raw);
+  std::vector<internal::SurfaceVariation> variation(num_raw);
+  std::vector<double> ms_outliers(num_raw, 0.0), ms_smoothing(num_raw, 0.0),
+      ms_selection(num_raw, 0.0);
+  std::vector<std::exception_ptr> errors(num_raw);
+  const bool select = !im.primitives.empty();
+  internal::parallel_for(num_raw, threads, [&](std::size_t i) {
+    const std::size_t k = order_a[i];
+    try {
+      filtered[k] = internal::filter_raw_cluster(cloud, prefix, k, im.config, ms_outliers[k],
+                                                 ms_smoothing[k]);
+      if (select && !filtered[k].points.empty()) {
+        const auto t0 = Clock::now();
+        variation[k] = internal::surface_variation(filtered[k].points, im.config.selection);
+        ms_selection[k] = ms_since(t0);
+      }
+    } catch (...) {
+      errors[k] = std::current_exception();
+    }
+  });
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);  // the one the serial order meets first
+  }
+  const std::vector<std::size_t> order = internal::cluster_order(filtered);
+  internal::SceneSegmentation scene = internal::finish_segmentation(
+      std::move(prefix), std::move(filtered), order, ms_outliers, ms_smoothing);
   detection.camera_to_base = scene.camera_to_base;
   detection.frame_source = scene.frame_source;
   detection.support_plane = std::move(scene.support_plane);
   detection.timing_ms = std::move(scene.timings);
 
-  // One item per cluster, on config.threads threads (default 1: in order on this thread);
-  // each object keeps its own stage times, summed in object order below.
-  detection.objects.resize(scene.clusters.size());
-  std::vector<std::vector<StageTiming>> object_timings(scene.clusters.size());
-  internal::parallel_for(scene.clusters.size(), impl_->config.threads, [&](std::size_t k) {
-    const Cluster& cluster = scene.clusters[k];
+  // Between A and B (serial, cheap): per object its band and candidates.
+  const std::vector<Cluster>& clusters = scene.clusters;
+  const std::size_t n = clusters.size();
+  detection.objects.resize(n);
+  std::vector<std::vector<StageTiming>> object_timings(n);
+  std::vector<std::vector<int>> cands(n);
+  std::vector<FitContext> contexts(n);
+  std::vector<std::vector<Impl::FitItem>> items(n);
+  std::vector<std::pair<std::size_t, std::size_t>> order_b;  // (object, candidate)
+  for (std::size_t k = 0; k < n; ++k) {
+    const Cluster& cluster = clusters[k];
     DetectedObject& object = detection.objects[k];
     object.id = cluster.id;
     object.indices = cluster.indices;
     object.num_points = cluster.points.size();
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
     for (const Eigen::Vector3d& p : cluster.points) sum += p;
-    if (!cluster.points.empty()) object.centroid = sum / static_cast<double>(cluster.points.size());
-    if (impl_->primitives.empty()) {
+    object.centroid = sum / static_cast<double>(cluster.points.size());
+    if (!select) {
       object.no_primitive_reason = "no primitive plugin configured";
-    } else {
-      impl_->detect_object(cluster, object, object_timings[k]);
+      continue;
+    }
+    // Steps 5 and 6 of the pipeline (Sec. IV).
+    const internal::SurfaceVariation& sv = variation[order[k]];
+    add_time(object_timings[k], "selection", ms_selection[order[k]]);
+    object.delta = sv.delta;
+    if (!sv.status.ok()) {
+      object.no_primitive_reason = "selection: " + sv.status.message;
+      continue;
+    }
+    const int chosen = internal::select_band(im.bands, sv.delta);
+    if (chosen < 0) {
+      object.no_primitive_reason = "no primitive claims delta " + std::to_string(sv.delta);
+      continue;
+    }
+    object.band = im.bands[static_cast<std::size_t>(chosen)].first;
+    contexts[k].seed = im.config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
+    cands[k] = im.candidates(chosen);
+    items[k].resize(cands[k].size());
+    for (std::size_t c = 0; c < cands[k].size(); ++c) order_b.emplace_back(k, c);
+  }
+
+  // Phases B and C. The compared alternatives (c > 0) first: they are the fits that tend to fail
+  // and so run a RANSAC's whole iteration budget, the longest items; then by cluster size.
+  std::stable_sort(order_b.begin(), order_b.end(), [&](const auto& a, const auto& b) {
+    const bool alt_a = a.second > 0, alt_b = b.second > 0;
+    if (alt_a != alt_b) return alt_a;
+    return clusters[a.first].points.size() > clusters[b.first].points.size();
+  });
+  std::vector<std::atomic<std::size_t>> remaining(n);
+  for (std::size_t k = 0; k < n; ++k) remaining[k] = cands[k].size();
+  std::vector<std::exception_ptr> object_errors(n);
+  internal::parallel_for(order_b.size(), threads, [&](std::size_t i) {
+    const auto [k, c] = order_b[i];
+    const Primitive& primitive = *im.primitives[static_cast<std::size_t>(cands[k][c])];
+    im.run_fit(clusters[k], primitive, contexts[k], cands[k].size() > 1, items[k][c]);
+    if (remaining[k].fetch_sub(1) != 1) return;  // another fit of object k still runs
+    try {
+      im.finish_object(clusters[k], cands[k], contexts[k], items[k], detection.objects[k],
+                       object_timings[k]);
+    } catch (...) {
+      object_errors[k] = std::current_exception();
     }
   });
+  for (const std::exception_ptr& e : object_errors) {
+    if (e) std::rethrow_exception(e);
+  }
+  // Each object's stage times, summed in object order.
   for (const std::vector<StageTiming>& timings : object_timings) {
     for (const StageTiming& t : timings) add_time(detection.timing_ms, t.stage, t.ms);
   }

@@ -40,8 +40,9 @@ void validate(const PointCloud& cloud) {
 
 }  // namespace
 
-SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig& config) {
-  SceneSegmentation s;
+ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config) {
+  ScenePrefix out;
+  SceneSegmentation& s = out.scene;
   auto t0 = Clock::now();
   validate(cloud);
   s.timings.push_back({"validate", ms_since(t0)});
@@ -64,54 +65,86 @@ SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig&
   t0 = Clock::now();
   const std::vector<int> candidates =
       workspace_points(cloud, s.camera_to_base, s.support_plane, config.workspace);
-  const std::vector<std::vector<int>> raw = euclidean_clusters(cloud, candidates, config.clustering);
+  out.raw = euclidean_clusters(cloud, candidates, config.clustering);
   s.timings.push_back({"clustering", ms_since(t0)});
+  return out;
+}
 
-  // Outlier removal and MLS run together per cluster; their times are split by a first pass
-  // with smoothing off (cheap) so that each stage reports its own cost (with threads > 1: the
-  // sum over the threads).
-  const Eigen::Matrix3d r = s.camera_to_base.topLeftCorner<3, 3>();
-  const Eigen::Vector3d t = s.camera_to_base.topRightCorner<3, 1>();
-  const Eigen::Vector3d viewpoint = t;  // camera origin in the base frame
-  double ms_outliers = 0.0, ms_smoothing = 0.0;
+// Outlier removal and MLS run as two filter_cluster passes so that each stage reports its own
+// cost: the first with smoothing off (cheap), the second with outlier removal off.
+Cluster filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,
+                           const DeploymentConfig& config, double& ms_outliers,
+                           double& ms_smoothing) {
+  const Eigen::Matrix4d& base = prefix.scene.camera_to_base;
+  const Eigen::Matrix3d r = base.topLeftCorner<3, 3>();
+  const Eigen::Vector3d t = base.topRightCorner<3, 1>();
+  const Eigen::Vector3d& viewpoint = t;  // camera origin in the base frame
   SmoothingOptions no_smoothing = config.smoothing;
   no_smoothing.enabled = false;
   OutlierRemovalOptions no_outliers = config.outlier_removal;
   no_outliers.enabled = false;
-  // One item per raw cluster, on config.threads threads; results kept in cluster order.
-  std::vector<Cluster> filtered(raw.size());
-  std::vector<double> item_outliers(raw.size(), 0.0), item_smoothing(raw.size(), 0.0);
-  parallel_for(raw.size(), config.threads, [&](std::size_t k) {
-    const std::vector<int>& idx = raw[k];
-    std::vector<Eigen::Vector3d> pts;
-    pts.reserve(idx.size());
-    for (int i : idx) pts.push_back(r * cloud.points[i].cast<double>() + t);
-    auto t1 = Clock::now();
-    const FilteredCluster kept =
-        filter_cluster(pts, idx, config.outlier_removal, no_smoothing, viewpoint);
-    item_outliers[k] = ms_since(t1);
-    t1 = Clock::now();
-    FilteredCluster f = filter_cluster(kept.points, kept.indices, no_outliers, config.smoothing,
-                                       viewpoint);
-    item_smoothing[k] = ms_since(t1);
-    filtered[k].points = std::move(f.points);
-    filtered[k].normals = std::move(f.normals);
-    filtered[k].indices = std::move(f.indices);
-  });
-  std::vector<Cluster> clusters;
-  clusters.reserve(filtered.size());
+  const std::vector<int>& idx = prefix.raw[k];
+  std::vector<Eigen::Vector3d> pts;
+  pts.reserve(idx.size());
+  for (int i : idx) pts.push_back(r * cloud.points[i].cast<double>() + t);
+  auto t1 = Clock::now();
+  const FilteredCluster kept =
+      filter_cluster(pts, idx, config.outlier_removal, no_smoothing, viewpoint);
+  ms_outliers = ms_since(t1);
+  t1 = Clock::now();
+  FilteredCluster f =
+      filter_cluster(kept.points, kept.indices, no_outliers, config.smoothing, viewpoint);
+  ms_smoothing = ms_since(t1);
+  Cluster c;
+  c.points = std::move(f.points);
+  c.normals = std::move(f.normals);
+  c.indices = std::move(f.indices);
+  return c;
+}
+
+std::vector<std::size_t> cluster_order(const std::vector<Cluster>& filtered) {
+  std::vector<std::size_t> order;
   for (std::size_t k = 0; k < filtered.size(); ++k) {
-    ms_outliers += item_outliers[k];
-    ms_smoothing += item_smoothing[k];
-    if (!filtered[k].points.empty()) clusters.push_back(std::move(filtered[k]));
+    if (!filtered[k].points.empty()) order.push_back(k);
   }
-  s.timings.push_back({"outlier_removal", ms_outliers});
-  s.timings.push_back({"smoothing", ms_smoothing});
-  std::stable_sort(clusters.begin(), clusters.end(),
-                   [](const Cluster& a, const Cluster& b) { return a.points.size() > b.points.size(); });
-  for (std::size_t i = 0; i < clusters.size(); ++i) clusters[i].id = static_cast<int>(i);
-  s.clusters = std::move(clusters);
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return filtered[a].points.size() > filtered[b].points.size();
+  });
+  return order;
+}
+
+SceneSegmentation finish_segmentation(ScenePrefix&& prefix, std::vector<Cluster>&& filtered,
+                                      const std::vector<std::size_t>& order,
+                                      const std::vector<double>& ms_outliers,
+                                      const std::vector<double>& ms_smoothing) {
+  SceneSegmentation s = std::move(prefix.scene);
+  double outliers = 0.0, smoothing = 0.0;  // with threads > 1: the sum over the threads
+  for (std::size_t k = 0; k < filtered.size(); ++k) {
+    outliers += ms_outliers[k];
+    smoothing += ms_smoothing[k];
+  }
+  s.timings.push_back({"outlier_removal", outliers});
+  s.timings.push_back({"smoothing", smoothing});
+  s.clusters.clear();
+  s.clusters.reserve(order.size());
+  for (std::size_t k : order) {
+    s.clusters.push_back(std::move(filtered[k]));
+    s.clusters.back().id = static_cast<int>(s.clusters.size() - 1);
+  }
   return s;
+}
+
+SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig& config) {
+  ScenePrefix prefix = segment_prefix(cloud, config);
+  const std::size_t n = prefix.raw.size();
+  std::vector<Cluster> filtered(n);
+  std::vector<double> ms_outliers(n, 0.0), ms_smoothing(n, 0.0);
+  parallel_for(n, config.threads, [&](std::size_t k) {
+    filtered[k] = filter_raw_cluster(cloud, prefix, k, config, ms_outliers[k], ms_smoothing[k]);
+  });
+  const std::vector<std::size_t> order = cluster_order(filtered);
+  return finish_segmentation(std::move(prefix), std::move(filtered), order, ms_outliers,
+                             ms_smoothing);
 }
 
 }  // namespace primgrasp::internal

@@ -2,6 +2,7 @@
 // clusters (outlier removal + MLS). Internal API used by the detector.
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,34 @@ struct SceneSegmentation {
 
 // Throws InputError: empty cloud, no finite point, an infinite coordinate (name the index),
 // or no support plane when config.support_plane.requirement == kRequired.
+// = segment_prefix, filter_raw_cluster per raw cluster (on config.threads threads), then
+// finish_segmentation; the detector chains the same parts with its own per-cluster work.
 SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig& config);
+
+// The serial part: validation, support plane, frame, workspace points and clustering. `scene`
+// has everything but the clusters; timings "validate" .. "clustering". Throws as segment_scene.
+struct ScenePrefix {
+  SceneSegmentation scene;
+  std::vector<std::vector<int>> raw;  // the clusters' input indices, before filtering
+};
+ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config);
+
+// Raw cluster k in the base frame after outlier removal and MLS (id unset; may be empty), and
+// the two stages' wall times. Independent per k: safe to call for different k concurrently.
+Cluster filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,
+                           const DeploymentConfig& config, double& ms_outliers,
+                           double& ms_smoothing);
+
+// The output order of the filtered clusters: the indices of the non-empty ones, by point count,
+// largest first (ties: lower index first). Their position in it is their id.
+std::vector<std::size_t> cluster_order(const std::vector<Cluster>& filtered);
+
+// Moves the filtered clusters (one per raw cluster, `order` = cluster_order(filtered)) into
+// prefix.scene in that order with their ids, and adds the "outlier_removal" and "smoothing"
+// timings (summed in raw-cluster order).
+SceneSegmentation finish_segmentation(ScenePrefix&& prefix, std::vector<Cluster>&& filtered,
+                                      const std::vector<std::size_t>& order,
+                                      const std::vector<double>& ms_outliers,
+                                      const std::vector<double>& ms_smoothing);
 
 }  // namespace primgrasp::internal
