@@ -243,6 +243,21 @@ std::size_t on_solid_count(const std::vector<Eigen::Vector3d>& pts,
   return on_solid;
 }
 
+// The trimming rule of the circle and cap-plane fits below: the entries of `all` whose residual
+// is at most max(floor, 2.5 x the median residual).
+template <typename T>
+std::vector<T> trim_by_residual(const std::vector<T>& all, const std::vector<double>& residuals,
+                                double floor) {
+  std::vector<double> sorted = residuals;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  const double keep = std::max(floor, 2.5 * sorted[sorted.size() / 2]);
+  std::vector<T> kept;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (residuals[i] <= keep) kept.push_back(all[i]);
+  }
+  return kept;
+}
+
 // Least-squares circle of the points projected on the plane normal to `axis` (algebraic fit,
 // refitted 5 times on the points within max(threshold / 2, 2.5 x the median residual)): the
 // cylinder about `axis` through every wall point, not the part RANSAC settled on. False when
@@ -268,13 +283,7 @@ bool circle_about_axis(const std::vector<Eigen::Vector3d>& pts, const std::vecto
     radius = std::sqrt(std::max(0.0, x(2) + centre.squaredNorm()));
     std::vector<double> res;
     for (const Eigen::Vector2d& q : flat) res.push_back(std::abs((q - centre).norm() - radius));
-    std::vector<double> sorted = res;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double keep = std::max(0.5 * o.distance_threshold, 2.5 * sorted[sorted.size() / 2]);
-    use.clear();
-    for (std::size_t i = 0; i < flat.size(); ++i) {
-      if (res[i] <= keep) use.push_back(flat[i]);
-    }
+    use = trim_by_residual(flat, res, 0.5 * o.distance_threshold);
   }
   if (!(std::isfinite(radius) && radius >= o.radius_min && radius <= o.radius_max)) return false;
   double along = 0.0;
@@ -338,13 +347,7 @@ void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
     axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
     std::vector<double> res;
     for (int i : cap) res.push_back(std::abs((pts[i] - mean).dot(axis)));
-    std::vector<double> sorted = res;
-    std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
-    const double keep = std::max(0.5 * o.distance_threshold, 2.5 * sorted[sorted.size() / 2]);
-    use.clear();
-    for (std::size_t k = 0; k < cap.size(); ++k) {
-      if (res[k] <= keep) use.push_back(cap[k]);
-    }
+    use = trim_by_residual(cap, res, 0.5 * o.distance_threshold);
   }
   if (!axis.allFinite()) return;
   if (axis.dot(start.axis) < 0) axis = -axis;
