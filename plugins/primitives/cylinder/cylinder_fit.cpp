@@ -89,9 +89,9 @@ class SeededCylinderModel : public Model {
         const Eigen::Vector4f pt(p.x, p.y, p.z, 0.0f);
         const float cross_sq = line_dir.cross3(line_pt - pt).squaredNorm();
         if (cross_sq < sq_lo || cross_sq > sq_hi) continue;
-        const double weighted_euclid =
-            (1.0 - w) * std::abs(std::sqrt(pcl::sqrPointToLineDistance(pt, line_pt, line_dir)) -
-                                 coeff[6]);
+        // pcl::sqrPointToLineDistance is this cross product's squared norm over |dir|^2.
+        const double sq_dist = cross_sq / dir_sq;
+        const double weighted_euclid = (1.0 - w) * std::abs(std::sqrt(sq_dist) - coeff[6]);
         if (weighted_euclid > threshold) continue;
         const float t = (pt.dot(line_dir) - ptdotdir) * dirdotdir;
         Eigen::Vector4f dir = pt - (line_pt + t * line_dir);
@@ -216,13 +216,13 @@ std::vector<int> collect_inliers(const std::vector<Eigen::Vector3d>& pts,
   return inliers;
 }
 
-// How many of `candidates` lie on the closed cylinder: the wall inliers (collect_inliers) plus
-// the points on a cap (within `threshold` of the plane through either end of the wall inliers,
-// inside the radius). A short tin or bowl seen from above shows more lid than wall.
-std::size_t on_solid_count(const std::vector<Eigen::Vector3d>& pts,
-                           const pcl::PointCloud<pcl::Normal>& normals, const Cyl& c,
-                           double threshold, const std::vector<int>& candidates) {
-  const std::vector<int> wall = collect_inliers(pts, normals, c, threshold, candidates);
+// How many of `candidates` (ascending) lie on the closed cylinder: `wall`, their wall inliers
+// (collect_inliers over the same candidates), plus the points on a cap (within `threshold` of
+// the plane through either end of the wall inliers, inside the radius). A short tin or bowl
+// seen from above shows more lid than wall.
+std::size_t on_solid_count(const std::vector<Eigen::Vector3d>& pts, const Cyl& c,
+                           double threshold, const std::vector<int>& candidates,
+                           const std::vector<int>& wall) {
   double t_lo = INFINITY, t_hi = -INFINITY;
   for (int i : wall) {
     const double t = (pts[i] - c.point).dot(c.axis);
@@ -312,10 +312,14 @@ void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
     }
     return w;
   };
-  std::size_t best = on_solid_count(pts, normals, c, o.distance_threshold, sample);
+  auto solid = [&](const Cyl& h) {
+    return on_solid_count(pts, h, o.distance_threshold, sample,
+                          collect_inliers(pts, normals, h, o.distance_threshold, sample));
+  };
+  std::size_t best = solid(c);
   const Cyl start = c;
   auto consider = [&](const Cyl& h) {
-    const std::size_t s = on_solid_count(pts, normals, h, o.distance_threshold, sample);
+    const std::size_t s = solid(h);
     if (s > best) best = s, c = h;
   };
   Cyl h;
@@ -513,9 +517,9 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
                                                " inliers after refinement, need " +
                                                std::to_string(kMinPoints));
     }
-    const double ratio = static_cast<double>(on_solid_count(pts, *normals, h,
-                                                            o.distance_threshold, all)) /
-                         static_cast<double>(n);
+    const double ratio =
+        static_cast<double>(on_solid_count(pts, h, o.distance_threshold, all, in)) /
+        static_cast<double>(n);
     if (ratio < o.min_inlier_ratio) {
       return error(Status::Code::kNoModel,
                    fmt("%.0f%% of the points are on the cylinder (wall or cap), need %.0f%%",
