@@ -5,7 +5,11 @@
 #include <iterator>
 #include <string>
 
+#include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <pcl/kdtree/kdtree_flann.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
 
 #include "primgrasp/error.h"
 #include "selection/selection.h"
@@ -246,6 +250,61 @@ TEST(ScaledSelection, WorkIsBoundedByMaxPoints) {
   // A cluster within the cap is used as it is.
   const std::vector<Eigen::Vector3d> few(pts.begin(), pts.begin() + 100);
   EXPECT_EQ(internal::reduce_points(few, 100), few);
+}
+
+// The neighbourhoods are gathered per grid cell and tested in bulk (selection.cpp): every
+// sigma must be that of one independent radius search per point (a PCL k-d tree, the k nearest
+// where the radius holds fewer), with Eq. (1)-(4) written out here with std::exp. Tolerance 1e-9:
+// the Gaussian weight's relative error bound (GaussianWeightMatchesExpOnItsDomain) times sigma's
+// range [0, 1/3], with room for rounding. A neighbour lost or added moves sigma by ~1e-4 or more.
+TEST(SurfaceVariation, SigmaIsThatOfARadiusSearchPerPoint) {
+  SampleOptions so;
+  so.noise = 0.001;
+  Cluster c = testing::sample_cylinder({0, 0, 0.06}, {0.3, 0.1, 1.0}, 0.035, 0.12, so);
+  const Cluster b = testing::sample_box({0.09, 0.02, 0.03}, testing::yaw_rotation(0.4),
+                                        {0.06, 0.05, 0.06}, so);
+  c.points.insert(c.points.end(), b.points.begin(), b.points.end());  // two scales, an edge
+  SelectionOptions o;
+  o.max_points = 1000000;  // no reduction: the points are the queries
+  ASSERT_LT(c.points.size(), 20000u);
+  for (double factor : {1.25, 0.3}) {  // 0.3: some points have fewer than N in the radius
+    o.radius_factor = factor;
+    const auto sv = surface_variation(c.points, o);
+    ASSERT_TRUE(sv.status.ok()) << sv.status.message;
+    ASSERT_EQ(sv.sigma.size(), c.points.size());
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const auto& p : c.points) cloud->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+    pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+    tree.setInputCloud(cloud);
+    std::vector<int> idx;
+    std::vector<float> d2;
+    double worst = 0.0;
+    int short_radius = 0;
+    for (std::size_t i = 0; i < c.points.size(); ++i) {
+      int found = tree.radiusSearch(static_cast<int>(i), sv.radius, idx, d2);
+      if (found < o.neighbors) {
+        ++short_radius;
+        found = tree.nearestKSearch(static_cast<int>(i), o.neighbors, idx, d2);
+      }
+      Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+      double h2 = 0.0;
+      for (int j = 0; j < found; ++j) {
+        mean += c.points[idx[j]] - c.points[i];
+        h2 = std::max(h2, (c.points[idx[j]] - c.points[i]).squaredNorm());
+      }
+      mean /= found;
+      Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
+      for (int j = 0; j < found; ++j) {
+        const Eigen::Vector3d q = c.points[idx[j]] - c.points[i];
+        cov += std::exp(-q.squaredNorm() / h2) * (q - mean) * (q - mean).transpose();
+      }
+      const Eigen::Vector3d l =
+          Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov / found).eigenvalues().cwiseMax(0.0);
+      worst = std::max(worst, std::abs(sv.sigma[i] - l[0] / l.sum()));
+    }
+    EXPECT_LT(worst, 1e-9) << "radius_factor " << factor;
+    if (factor < 1.0) EXPECT_GT(short_radius, 0);  // the k-nearest path is exercised too
+  }
 }
 
 // --- The open containers of the development set (synthetic_clusters.h sample_container) ---

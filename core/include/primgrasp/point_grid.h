@@ -106,6 +106,32 @@ class PointGrid {
                            static_cast<int>(std::floor((q.z() - lo_.z()) * inv_cell_)));
   }
 
+  // Calls fn(j) for every point j of the cells within `reach` cells of the cell at integer
+  // coordinates c (a cube of 2 reach + 1 cells a side), except the cell `skip` (a cell id, or
+  // -1): cells in x, then y, then z order, the points of a cell in index order. fn returns false
+  // to stop; returns false if stopped. Queries that share a cell share this candidate set:
+  // gather it once, then test each query against it (the order for_each_within visits).
+  template <typename Fn>
+  bool for_each_in_reach(const Eigen::Vector3i& c, int reach, Fn&& fn, long skip = -1) const {
+    for (int dx = -reach; dx <= reach; ++dx) {
+      for (int dy = -reach; dy <= reach; ++dy) {
+        for (int dz = -reach; dz <= reach; ++dz) {
+          const long cell = find_cell(c + Eigen::Vector3i(dx, dy, dz));
+          if (cell < 0 || cell == skip) continue;
+          for (const int* it = cell_begin(static_cast<std::uint32_t>(cell)),
+                          *end = cell_end(static_cast<std::uint32_t>(cell));
+               it != end; ++it) {
+            if (!fn(*it)) return false;
+          }
+        }
+      }
+    }
+    return true;
+  }
+
+  // How many cells a query of `radius` reaches on each side of its own: ceil(radius / cell).
+  int reach(double radius) const { return static_cast<int>(std::ceil(radius * inv_cell_)); }
+
   // Calls fn(j, squared_distance) for every point j with |p_j - q|^2 <= radius^2 (float
   // arithmetic, as a FLANN radius search); fn returns false to stop. Returns false if stopped.
   // own_cell_first: q's own cell is visited first (an early stop then comes sooner).
@@ -114,33 +140,20 @@ class PointGrid {
                        bool own_cell_first = false) const {
     if (n_ == 0) return true;
     const float r2 = static_cast<float>(radius * radius);
-    const int reach = static_cast<int>(std::ceil(radius * inv_cell_));
     const Eigen::Vector3i c = coords(q);
+    auto test = [&](int j) {
+      const float* p = xyz_ + static_cast<std::size_t>(j) * stride_;
+      const float ex = p[0] - q.x(), ey = p[1] - q.y(), ez = p[2] - q.z();
+      const float d2 = ex * ex + ey * ey + ez * ez;
+      return !(d2 <= r2) || fn(j, d2);
+    };
     const long own = own_cell_first ? find_cell(c) : -1;
     if (own >= 0) {
       for (const int* it = cell_begin(own), *end = cell_end(own); it != end; ++it) {
-        const float* p = xyz_ + static_cast<std::size_t>(*it) * stride_;
-        const float ex = p[0] - q.x(), ey = p[1] - q.y(), ez = p[2] - q.z();
-        const float d2 = ex * ex + ey * ey + ez * ez;
-        if (d2 <= r2 && !fn(*it, d2)) return false;
+        if (!test(*it)) return false;
       }
     }
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dz = -reach; dz <= reach; ++dz) {
-          if (own >= 0 && dx == 0 && dy == 0 && dz == 0) continue;
-          const long cell = find_cell(c + Eigen::Vector3i(dx, dy, dz));
-          if (cell < 0) continue;
-          for (const int* it = cell_begin(cell), *end = cell_end(cell); it != end; ++it) {
-            const float* p = xyz_ + static_cast<std::size_t>(*it) * stride_;
-            const float ex = p[0] - q.x(), ey = p[1] - q.y(), ez = p[2] - q.z();
-            const float d2 = ex * ex + ey * ey + ez * ez;
-            if (d2 <= r2 && !fn(*it, d2)) return false;
-          }
-        }
-      }
-    }
-    return true;
+    return for_each_in_reach(c, reach(radius), test, own);
   }
 
  private:

@@ -290,21 +290,12 @@ void fit_all(FilterScratch& s, const float* site_xyz, std::size_t num_sites,
         g.coords(Eigen::Map<const Eigen::Vector3f>(site_xyz + 3 * s.site_order[first].second));
     s.cand.clear();
     s.cand_mass.clear();
-    for (int dx = -reach; dx <= reach; ++dx) {
-      for (int dy = -reach; dy <= reach; ++dy) {
-        for (int dz = -reach; dz <= reach; ++dz) {
-          const long cell = g.find_cell(cc + Eigen::Vector3i(dx, dy, dz));
-          if (cell < 0) continue;
-          for (const int* it = g.cell_begin(static_cast<std::uint32_t>(cell)),
-                          *end = g.cell_end(static_cast<std::uint32_t>(cell));
-               it != end; ++it) {
-            const float* p = support_xyz + 3 * static_cast<std::size_t>(*it);
-            s.cand.insert(s.cand.end(), p, p + 3);
-            s.cand_mass.push_back(mass != nullptr ? mass[*it] : 1.0);
-          }
-        }
-      }
-    }
+    g.for_each_in_reach(cc, reach, [&](int j) {
+      const float* p = support_xyz + 3 * static_cast<std::size_t>(j);
+      s.cand.insert(s.cand.end(), p, p + 3);
+      s.cand_mass.push_back(mass != nullptr ? mass[j] : 1.0);
+      return true;
+    });
     const std::size_t nc = s.cand_mass.size();
     nb.reserve(nc);
     const float* cand = s.cand.data();

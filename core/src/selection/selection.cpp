@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -150,67 +151,71 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * static_cast<std::size_t>(i)) =
         points[i].cast<float>();
   }
-  PointGrid grid;
-  // Cells of half the radius: a query visits 5^3 cells but ~30% fewer points than with cells
-  // of the radius (3^3 larger ones) on a surface; the answers are the same.
-  if (radius > 0.0) grid.build(xyz.data(), static_cast<std::size_t>(n), 3, 0.5 * radius);
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
   pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  auto nearest = [&](int i, std::vector<int>& idx, std::vector<float>& d2) {
+  std::vector<int> idx;
+  std::vector<float> d2;  // the k-d tree's output only; the distances are recomputed in double
+  // One query's neighbours relative to it (q_j = p_j - p_i), one array per axis, and |q_j|^2:
+  // the first `found` entries.
+  std::vector<double> lx, ly, lz, ld2;
+  int found = 0;
+  auto reserve_local = [&](std::size_t size) {
+    if (lx.size() < size) {
+      lx.resize(size);
+      ly.resize(size);
+      lz.resize(size);
+      ld2.resize(size);
+    }
+  };
+  auto add_local = [&](const Eigen::Vector3d& q) {
+    lx[found] = q.x();
+    ly[found] = q.y();
+    lz[found] = q.z();
+    ld2[found] = q.x() * q.x() + q.y() * q.y() + q.z() * q.z();
+    ++found;
+  };
+  out.sigma.assign(n, 0.0);
+  // The N nearest (the query itself included, at distance 0) into the local arrays.
+  auto nearest = [&](int i) {
     if (!cloud) {
       cloud.reset(new pcl::PointCloud<pcl::PointXYZ>);
       cloud->resize(n);
       for (int j = 0; j < n; ++j) (*cloud)[j].getVector3fMap() = points[j].cast<float>();
       tree.setInputCloud(cloud);
     }
-    return tree.nearestKSearch(i, k, idx, d2);
+    const int count = tree.nearestKSearch(i, k, idx, d2);
+    reserve_local(static_cast<std::size_t>(count));
+    found = 0;
+    for (int j = 0; j < count; ++j) add_local(points[idx[j]] - points[i]);
   };
-
-  // N neighbours including the query point itself (the search returns it at distance 0).
-  std::vector<int> idx;
-  std::vector<float> d2;  // the k-d tree's output only; the distances are recomputed in double
-  std::vector<Eigen::Vector3d> local;
-  idx.reserve(static_cast<std::size_t>(n));
-  out.sigma.assign(n, 0.0);
-  for (int i = 0; i < n; ++i) {
-    idx.clear();
-    if (radius > 0.0) {
-      grid.for_each_within(grid.point(static_cast<std::size_t>(i)), radius, [&](int j, float) {
-        idx.push_back(j);
-        return true;
-      });
-    }
-    int found = static_cast<int>(idx.size());
-    if (found < k) found = nearest(i, idx, d2);
+  auto variation = [&](int i) {
     total_found += found;
-    if (found < 3) continue;  // cannot happen with n >= 3; sigma stays 0
-    // In coordinates relative to the query point (q_j = p_j - p_i): the same centroid and
-    // covariance, two passes over a contiguous buffer.
-    local.resize(static_cast<std::size_t>(found));
-    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();  // Eq. (1)
-    double h2 = 0.0;
+    if (found < 3) return;  // cannot happen with n >= 3; sigma stays 0
+    // In coordinates relative to the query point: the same centroid and covariance.
+    double mx = 0.0, my = 0.0, mz = 0.0, h2 = 0.0;  // Eq. (1)
     for (int j = 0; j < found; ++j) {
-      const Eigen::Vector3d q = points[idx[j]] - points[i];
-      local[static_cast<std::size_t>(j)] = q;
-      centroid += q;
-      h2 = std::max(h2, q.squaredNorm());
+      mx += lx[j];
+      my += ly[j];
+      mz += lz[j];
+      h2 = std::max(h2, ld2[j]);
     }
-    centroid /= found;
+    mx /= found;
+    my /= found;
+    mz /= found;
     // Eq. (2) with the Gaussian weights of Pauly et al. [24]: xi = exp(-d^2 / h^2), h = the
     // distance to the farthest of the N neighbours (about the radius when one is used).
     const double inv_h2 = h2 > 0.0 ? 1.0 / h2 : 0.0;
     double cxx = 0, cxy = 0, cxz = 0, cyy = 0, cyz = 0, czz = 0;
     for (int j = 0; j < found; ++j) {
-      const Eigen::Vector3d& q = local[static_cast<std::size_t>(j)];
-      const double xi = exp_neg_unit(q.squaredNorm() * inv_h2);
-      const Eigen::Vector3d r = q - centroid;
-      const Eigen::Vector3d w = xi * r;
-      cxx += w.x() * r.x();
-      cxy += w.x() * r.y();
-      cxz += w.x() * r.z();
-      cyy += w.y() * r.y();
-      cyz += w.y() * r.z();
-      czz += w.z() * r.z();
+      const double xi = exp_neg_unit(ld2[j] * inv_h2);
+      const double rx = lx[j] - mx, ry = ly[j] - my, rz = lz[j] - mz;
+      const double wx = xi * rx, wy = xi * ry, wz = xi * rz;
+      cxx += wx * rx;
+      cxy += wx * ry;
+      cxz += wx * rz;
+      cyy += wy * ry;
+      cyz += wy * rz;
+      czz += wz * rz;
     }
     Eigen::Matrix3d cov;
     cov << cxx, cxy, cxz, cxy, cyy, cyz, cxz, cyz, czz;
@@ -222,6 +227,57 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
             .cwiseMax(0.0);
     const double sum = l.sum();
     out.sigma[i] = sum > 0.0 ? l[0] / sum : 0.0;  // coincident neighbours: no variation
+  };
+
+  if (radius > 0.0) {
+    // Cells of half the radius: a query visits 5^3 cells but ~30% fewer points than with cells
+    // of the radius (3^3 larger ones) on a surface. The queries of one cell share their
+    // candidates (the points of the cells within reach), gathered once into contiguous arrays
+    // and then tested per query with the grid's own float test, in its order: the neighbour
+    // sets and sums are those of one radius search per point.
+    PointGrid grid;
+    grid.build(xyz.data(), static_cast<std::size_t>(n), 3, 0.5 * radius);
+    const int reach = grid.reach(radius);
+    const float r2 = static_cast<float>(radius * radius);
+    std::vector<float> cx, cy, cz, d2c;   // candidates, and their squared distances to a query
+    std::vector<Eigen::Vector3d> cand_d;  // the same points in double
+    for (std::uint32_t c = 0; c < grid.num_cells(); ++c) {
+      cx.clear();
+      cy.clear();
+      cz.clear();
+      cand_d.clear();
+      grid.for_each_in_reach(grid.cell_coords(c), reach, [&](int j) {
+        const float* p = xyz.data() + 3 * static_cast<std::size_t>(j);
+        cx.push_back(p[0]);
+        cy.push_back(p[1]);
+        cz.push_back(p[2]);
+        cand_d.push_back(points[j]);
+        return true;
+      });
+      const std::size_t nc = cand_d.size();
+      d2c.resize(nc);
+      reserve_local(nc);
+      for (const int* it = grid.cell_begin(c); it != grid.cell_end(c); ++it) {
+        const int i = *it;
+        const float qx = xyz[3 * i], qy = xyz[3 * i + 1], qz = xyz[3 * i + 2];
+        // Branch-free, so it vectorises; the same float arithmetic as the grid's own test.
+        for (std::size_t j = 0; j < nc; ++j) {
+          const float ex = cx[j] - qx, ey = cy[j] - qy, ez = cz[j] - qz;
+          d2c[j] = ex * ex + ey * ey + ez * ez;
+        }
+        found = 0;
+        for (std::size_t j = 0; j < nc; ++j) {
+          if (d2c[j] <= r2) add_local(cand_d[j] - points[i]);
+        }
+        if (found < k) nearest(i);
+        variation(i);
+      }
+    }
+  } else {
+    for (int i = 0; i < n; ++i) {
+      nearest(i);
+      variation(i);
+    }
   }
 
   out.neighbors = static_cast<int>(total_found / n);
