@@ -541,6 +541,17 @@ TEST(CylinderRansacCount, CountsExactlyWhatPclCounts) {
     // Not vacuous: near the truth many points count (at weight 1 only near-perfect normals).
     const std::size_t best = *std::max_element(counts.begin(), counts.end());
     EXPECT_GT(best, weight < 1.0 ? c.points.size() / 10 : 0u) << "normal weight " << weight;
+    // RANSAC's bounded count: the same decisions in the given order and in reverse (the best
+    // found last), and not vacuous: some counts are left unfinished.
+    for (const bool reversed : {false, true}) {
+      auto order = hypotheses;
+      if (reversed) std::reverse(order.begin(), order.end());
+      std::size_t unfinished = 0;
+      EXPECT_TRUE(cylinder_detail::bounded_count_keeps_ransac_decisions(
+          c.points, normals, order, weight, 0.005, &unfinished))
+          << "normal weight " << weight << (reversed ? ", reversed" : "");
+      if (weight < 1.0) EXPECT_GT(unfinished, 0u) << "normal weight " << weight;
+    }
   }
 }
 

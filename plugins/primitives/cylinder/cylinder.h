@@ -80,6 +80,14 @@ bool fast_count_matches_pcl(const std::vector<Eigen::Vector3d>& points,
                             const std::vector<std::vector<float>>& hypotheses,
                             double normal_distance_weight, double threshold,
                             std::vector<std::size_t>* counts);
+// Test hook: the same hypotheses in order, counted as RANSAC counts them (bounded by the best so
+// far); true when every "beats the best so far?" answer and every count that does are PCL's.
+// `unfinished`: how many counts were left unfinished (below PCL's count).
+bool bounded_count_keeps_ransac_decisions(const std::vector<Eigen::Vector3d>& points,
+                                          const std::vector<Eigen::Vector3d>& normals,
+                                          const std::vector<std::vector<float>>& hypotheses,
+                                          double normal_distance_weight, double threshold,
+                                          std::size_t* unfinished);
 }  // namespace cylinder_detail
 
 // Table III for a model of fit_cylinder(); empty when the model is unusable.

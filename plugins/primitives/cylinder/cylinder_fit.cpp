@@ -35,13 +35,15 @@ using Model = pcl::SampleConsensusModelCylinder<pcl::PointXYZ, pcl::Normal>;
 
 constexpr int kMinPoints = 20;  // below this neither normals nor a 7-parameter fit are meaningful
 
-// PCL's cylinder model with two changes that leave every RANSAC decision as it was:
+// PCL's cylinder model with three changes that leave every RANSAC decision as it was:
 // - PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
 // - countWithinDistance, where RANSAC spends its time, counts the same points with the same
 //   arithmetic, but visits the points cell by cell (cubes of side `cell`, built once): a cell
 //   whose every point is farther from the cylinder's shell than the distance test allows is
 //   skipped whole, and within a cell the division, square root and arc cosine are skipped
 //   for a point that cannot pass (below). fast_count_matches_pcl() checks the counts.
+// - With bound_by_best, a count that can no longer beat the best so far stops early (RANSAC only
+//   asks whether it does); bounded_count_keeps_ransac_decisions() checks that.
 class SeededCylinderModel : public Model {
  public:
   SeededCylinderModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
@@ -79,7 +81,10 @@ class SeededCylinderModel : public Model {
     const double cos_floor =
         angle_max < M_PI / 2 ? std::cos(angle_max) * (1.0 - 1e-6) : -1.0;
     std::size_t count = 0;
+    const std::size_t total = by_cell_.size();
     for (const Cell& cell : cells_) {
+      // Stop once even every point left could not lift the count above the best so far.
+      if (bound_ && count + (total - static_cast<std::size_t>(cell.begin)) <= best_) return count;
       const Eigen::Vector3d v = cell.center - axis_pt;
       const double d_c = (v - v.dot(axis_dir) * axis_dir).norm();
       if (d_c + cell.radius + 1e-5 < lo || d_c - cell.radius - 1e-5 > hi) continue;
@@ -107,7 +112,18 @@ class SeededCylinderModel : public Model {
         if (std::abs(w * angle + weighted_euclid) < threshold) ++count;
       }
     }
+    if (bound_) best_ = std::max(best_, count);
     return count;
+  }
+
+  // RANSAC (pcl::RandomSampleConsensus::computeModel) uses a count only to ask whether it
+  // beats the best so far. With the bound on, a count that cannot is left unfinished: the value
+  // returned is then at most the best count returned before it (the exact one is too), and any
+  // count above that is exact, so every decision of RANSAC stays the same. Off by default; one
+  // model serves one sequential RANSAC run (the best so far is the model's state).
+  void bound_by_best(bool on) {
+    bound_ = on;
+    best_ = 0;
   }
 
   std::size_t pcl_count(const Eigen::VectorXf& coeff, double threshold) const {
@@ -115,6 +131,9 @@ class SeededCylinderModel : public Model {
   }
 
  private:
+  bool bound_ = false;
+  mutable std::size_t best_ = 0;  // the highest count returned since bound_by_best(true)
+
   struct Cell {
     Eigen::Vector3d center;  // of its points' bounding box
     double radius;           // farthest point from the centre
@@ -472,6 +491,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   model->setInputNormals(normals);
   model->setNormalDistanceWeight(o.normal_distance_weight);
   model->setRadiusLimits(o.radius_min, o.radius_max);
+  model->bound_by_best(true);
   pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, o.distance_threshold);
   ransac.setMaxIterations(o.max_iterations);
   ransac.setNumberOfThreads(-1);  // sequential: deterministic
@@ -600,11 +620,11 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
 
 namespace cylinder_detail {
 
-bool fast_count_matches_pcl(const std::vector<Eigen::Vector3d>& points,
-                            const std::vector<Eigen::Vector3d>& normals,
-                            const std::vector<std::vector<float>>& hypotheses,
-                            double normal_distance_weight, double threshold,
-                            std::vector<std::size_t>* counts) {
+namespace {
+// The test hooks' model over `points` with `normals`, every point in it.
+std::unique_ptr<SeededCylinderModel> test_model(const std::vector<Eigen::Vector3d>& points,
+                                                const std::vector<Eigen::Vector3d>& normals,
+                                                double normal_distance_weight, double threshold) {
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   auto cloud_normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
   for (std::size_t i = 0; i < points.size(); ++i) {
@@ -617,16 +637,47 @@ bool fast_count_matches_pcl(const std::vector<Eigen::Vector3d>& points,
   }
   pcl::Indices all(points.size());
   std::iota(all.begin(), all.end(), 0);
-  SeededCylinderModel model(cloud, all, 1, 2.0 * threshold);
-  model.setInputNormals(cloud_normals);
-  model.setNormalDistanceWeight(normal_distance_weight);
+  auto model = std::make_unique<SeededCylinderModel>(cloud, all, 1, 2.0 * threshold);
+  model->setInputNormals(cloud_normals);
+  model->setNormalDistanceWeight(normal_distance_weight);
+  return model;
+}
+}  // namespace
+
+bool fast_count_matches_pcl(const std::vector<Eigen::Vector3d>& points,
+                            const std::vector<Eigen::Vector3d>& normals,
+                            const std::vector<std::vector<float>>& hypotheses,
+                            double normal_distance_weight, double threshold,
+                            std::vector<std::size_t>* counts) {
+  const auto model = test_model(points, normals, normal_distance_weight, threshold);
   bool same = true;
   for (const std::vector<float>& h : hypotheses) {
     const Eigen::VectorXf coeff = Eigen::Map<const Eigen::VectorXf>(h.data(), 7);
-    const std::size_t fast = model.countWithinDistance(coeff, threshold);
+    const std::size_t fast = model->countWithinDistance(coeff, threshold);
     if (counts != nullptr) counts->push_back(fast);
-    same = same && fast == model.pcl_count(coeff, threshold);
+    same = same && fast == model->pcl_count(coeff, threshold);
   }
+  return same;
+}
+
+bool bounded_count_keeps_ransac_decisions(const std::vector<Eigen::Vector3d>& points,
+                                          const std::vector<Eigen::Vector3d>& normals,
+                                          const std::vector<std::vector<float>>& hypotheses,
+                                          double normal_distance_weight, double threshold,
+                                          std::size_t* unfinished) {
+  const auto model = test_model(points, normals, normal_distance_weight, threshold);
+  model->bound_by_best(true);
+  bool same = true;
+  std::size_t best = 0, short_counts = 0;
+  for (const std::vector<float>& h : hypotheses) {
+    const Eigen::VectorXf coeff = Eigen::Map<const Eigen::VectorXf>(h.data(), 7);
+    const std::size_t bounded = model->countWithinDistance(coeff, threshold);
+    const std::size_t exact = model->pcl_count(coeff, threshold);
+    same = same && (bounded > best) == (exact > best) && (bounded <= best || bounded == exact);
+    if (bounded != exact) ++short_counts;
+    best = std::max(best, exact);
+  }
+  if (unfinished != nullptr) *unfinished = short_counts;
   return same;
 }
 
