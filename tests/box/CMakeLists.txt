@@ -4,3 +4,9 @@ primgrasp_add_test(box_test SOURCES box_test.cpp
 primgrasp_add_test(box_plugin_test SOURCES box_plugin_test.cpp LIBS primgrasp_core
   LABELS box integration)
 add_dependencies(box_plugin_test pg_primitive_box pg_robot_parallel_gripper)
+
+# Not a test: the oriented box against the ground truth and CGAL's box on virtual-sensor views
+# (the figures in docs/primitives-box.md).
+add_executable(box_obb_report obb_report.cpp)
+target_link_libraries(box_obb_report PRIVATE pg_primitive_box_impl primgrasp_core)
+target_include_directories(box_obb_report PRIVATE ${PROJECT_SOURCE_DIR}/plugins)

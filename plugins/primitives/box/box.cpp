@@ -203,8 +203,20 @@ class BoxPrimitive final : public Primitive {
       return Status::Error(Status::Code::kInvalidInput, "box: complete() needs a box model");
     }
     if (model.find("obb_extents") != nullptr) return Status::Ok();  // already complete
+    // The face of the box: the plane with the most inliers (the first of equals).
+    Eigen::Vector3d face = Eigen::Vector3d::Constant(kNaN);
+    double most = -1.0;
+    const double k = model.scalar("num_planes");
+    for (int i = 0; std::isfinite(k) && i < static_cast<int>(std::min(k, 20.0)); ++i) {
+      const std::string prefix = "plane_" + std::to_string(i) + "_";
+      const double count = model.scalar(prefix + "points");
+      if (std::isfinite(count) && count > most) {
+        most = count;
+        face = model.vec3(prefix + "normal");
+      }
+    }
     PrimitiveModel obb;
-    const Status s = set_oriented_box(obb, cluster, context);
+    const Status s = set_oriented_box(obb, cluster, face, context);
     if (!s.ok()) return s;
     auto at = model.params.begin();
     while (at != model.params.end() && at->name != "v1") ++at;
@@ -269,10 +281,13 @@ class BoxPrimitive final : public Primitive {
     model.set("centroid", b_c);
     model.set("v0", v0);
     model.set("v1", v1);
-    // CGAL's oriented box (extents for the grasps' widths): left to complete() when the model
-    // is only compared (FitContext::for_comparison), since only a winner needs it.
+    // The oriented box: left to complete() when the model is only compared
+    // (FitContext::for_comparison), since only a winner needs it.
     if (!context.for_comparison) {
-      s = set_oriented_box(model, cluster, context);
+      const box::Plane* face = &planes.front();  // the most inliers, the first of equals
+      for (const box::Plane& plane : planes)
+        if (plane.inliers.size() > face->inliers.size()) face = &plane;
+      s = set_oriented_box(model, cluster, face->normal, context);
       if (!s.ok()) return s;
     }
     model.set("num_planes", std::vector<double>{static_cast<double>(planes.size())});
@@ -308,14 +323,13 @@ class BoxPrimitive final : public Primitive {
     return Status::Ok();
   }
 
-  // CGAL's rotation search on the point budget's subsample, the extents over every point.
+  // The smallest box with a face on the largest plane, its rotation found on the point budget's
+  // subsample, its extents over every point.
   Status set_oriented_box(PrimitiveModel& model, const Cluster& cluster,
-                          const FitContext& context) const {
-    const std::vector<Eigen::Vector3d>& pts = cluster.points;
+                          const Eigen::Vector3d& face_normal, const FitContext& context) const {
     box::OrientedBox obb;
-    const Status s = box::oriented_box(
-        plugin_support::gather(pts, plugin_support::even_sample(pts.size(), options_.max_points)),
-        pts, context.seed, obb);
+    const Status s = box::oriented_box(cluster.points, options_.max_points, face_normal,
+                                       context.seed, obb);
     if (!s.ok()) return s;
     model.set("obb_center", obb.center);
     std::vector<double> axes;

@@ -45,11 +45,22 @@ struct OrientedBox {
   Eigen::Vector3d extents = Eigen::Vector3d::Zero();   // full lengths along the rows
 };
 
+// The smallest box with a face parallel to the plane of unit normal `face_normal` (the largest
+// fitted face): its in-plane axes are those of the minimum-area rectangle enclosing the point
+// budget's even subsample (at most max_points, 0: all) projected onto that plane (exact: rotating
+// calipers on the 2D hull), its third axis the normal. Rows sorted by decreasing extent, the
+// first two with their largest component positive, the third their cross product; extents and
+// centre those of every point. Falls back to cgal_oriented_box (with `seed`) when the normal is
+// not finite or the projection has no area.
+Status oriented_box(const std::vector<Eigen::Vector3d>& points, int max_points,
+                    const Eigen::Vector3d& face_normal, std::uint64_t seed, OrientedBox& box);
+
 // CGAL's (approximately) optimal oriented bounding box: its rotation searched on `search`
-// (a subsample, or all of `points`), its extents those of `points`. Non-ok status if CGAL fails.
-Status oriented_box(const std::vector<Eigen::Vector3d>& search,
-                    const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
-                    OrientedBox& box);
+// (a subsample, or all of `points`) by CGAL's seeded genetic search, rows ordered as above,
+// extents those of `points`. Non-ok status if CGAL fails.
+Status cgal_oriented_box(const std::vector<Eigen::Vector3d>& search,
+                         const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
+                         OrientedBox& box);
 
 // Table IV.
 class BoxGraspStrategy final : public GraspStrategy {
