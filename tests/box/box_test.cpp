@@ -2,15 +2,18 @@
 // truth: planes per visible face, the oriented box, the grasps, degenerate clusters.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <ostream>
 #include <random>
 #include <string>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
 #include "box.h"
+#include "box_internal.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
@@ -196,6 +199,57 @@ TEST_P(BoxViews, OrientedBoxIsTight) {
   EXPECT_GE(volume, 0.5 * c.size.prod());
 }
 
+// The oriented box is the true box: it has a face on the largest fitted plane, whose normal is
+// within 1 degree of the face's on these views (docs/primitives-box.md; EachVisibleFaceIsAPlane
+// asserts a looser 3), and the other two axes follow from the projected outline, so every axis
+// is within 1 degree of a true axis. Each extent is the true size plus the noise at both ends
+// (the extreme points of thousands of samples lie within 4 sigma) plus what a 1 degree tilt adds
+// across the box's largest size (sin 1 deg * max size); the centre is within half of that.
+// CGAL's optimal box was 10-45 degrees off on views like these (the tightest box of a 2.5D view
+// is not unique).
+TEST_P(BoxViews, OrientedBoxIsTheTrueBox) {
+  const BoxCase& c = GetParam();
+  const Scene s = make_scene(c);
+  const FitResult r = box_->fit(s.cluster, {});
+  ASSERT_TRUE(r.status.ok()) << r.status.message;
+  const Eigen::Vector3d ext = r.model.vec3("obb_extents");
+  const std::vector<double>* axes = r.model.find("obb_axes");
+  ASSERT_NE(axes, nullptr);
+  const double slack = 8 * c.noise + std::sin(1 * kDeg) * c.size.maxCoeff();
+  double worst_angle = 0, worst_extent = 0;
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d row((*axes)[3 * i], (*axes)[3 * i + 1], (*axes)[3 * i + 2]);
+    int best = 0;
+    for (int j = 1; j < 3; ++j)
+      if (std::abs(row.dot(s.rotation.col(j))) > std::abs(row.dot(s.rotation.col(best)))) best = j;
+    const double a = std::acos(std::min(1.0, std::abs(row.dot(s.rotation.col(best)))));
+    worst_angle = std::max(worst_angle, a);
+    worst_extent = std::max(worst_extent, std::abs(ext[i] - c.size[best]));
+    EXPECT_LT(a, 1 * kDeg) << "axis " << i;
+    EXPECT_NEAR(ext[i], c.size[best], slack) << "axis " << i;
+  }
+  EXPECT_LT((r.model.vec3("obb_center") - s.center).norm(), slack / 2);
+  std::printf("[obb] %s yaw %.0f x %.2f: worst axis %.2f deg, worst extent %.1f mm (slack %.1f)\n",
+              c.name, c.yaw_deg, c.x, worst_angle / kDeg, 1000 * worst_extent, 1000 * slack);
+}
+
+// A compared fit completed later (Primitive::complete) gets the box a full fit computes.
+TEST_P(BoxViews, CompleteGivesTheFullFitsBox) {
+  const Scene s = make_scene(GetParam());
+  FitContext compared{7};
+  compared.for_comparison = true;
+  FitResult a = box_->fit(s.cluster, compared);
+  const FitResult b = box_->fit(s.cluster, {7});
+  ASSERT_TRUE(a.status.ok() && b.status.ok());
+  EXPECT_EQ(a.model.find("obb_axes"), nullptr);
+  ASSERT_TRUE(box_->complete(a.model, s.cluster, compared).ok());
+  ASSERT_EQ(a.model.params.size(), b.model.params.size());
+  for (std::size_t i = 0; i < a.model.params.size(); ++i) {
+    EXPECT_EQ(a.model.params[i].name, b.model.params[i].name);
+    EXPECT_EQ(a.model.params[i].values, b.model.params[i].values) << a.model.params[i].name;
+  }
+}
+
 // Table IV: a Top grasp on the face along z_hat, a Side grasp on each face along +-v1;
 // g_p = p_c, approach = -n_p, g1 -> g2 along v0 (orthogonalised against the approach).
 TEST_P(BoxViews, GraspsFollowTableIV) {
@@ -274,10 +328,10 @@ TEST_P(BoxViews, Deterministic) {
 
 // The point budget (plane.max_points, default 2000) against every point: RANSAC then sees a
 // subsample, but the least squares and the inliers use every point, so the same faces come out
-// (normals within 1 degree, centroids within 2 mm, as another seed gives). CGAL's box, whose
-// rotation is searched on the subsample, is not the same box (the tightest boxes of a 2.5D
-// view are not unique: OrientedBoxIsTight), but as tight: its volume within 5% of the
-// all-points box's (CGAL's approximate optimum, as there).
+// (normals within 1 degree, centroids within 2 mm, as another seed gives). The oriented box's
+// rectangle, found on the subsample, has the same axes within 1 degree and volume within 2%
+// (its extents are over every point either way; the subsample's outline misses at most a grid
+// step or two of each edge).
 TEST_P(BoxViews, PointBudgetKeepsTheFaces) {
   const Scene s = make_scene(GetParam());
   const auto all_points = make_box({{"plane", {{"max_points", 0}}}});
@@ -293,7 +347,16 @@ TEST_P(BoxViews, PointBudgetKeepsTheFaces) {
     EXPECT_LE((a.model.vec3(c) - b.model.vec3(c)).norm(), 0.002) << i;
   }
   const double va = a.model.vec3("obb_extents").prod(), vb = b.model.vec3("obb_extents").prod();
-  EXPECT_NEAR(va, vb, 0.05 * vb);
+  EXPECT_NEAR(va, vb, 0.02 * vb);
+  const std::vector<double>& xa = *a.model.find("obb_axes");
+  const std::vector<double>& xb = *b.model.find("obb_axes");
+  for (int i = 0; i < 3; ++i) {
+    const Eigen::Vector3d ra(xa[3 * i], xa[3 * i + 1], xa[3 * i + 2]);
+    double best = 0;
+    for (int j = 0; j < 3; ++j)
+      best = std::max(best, std::abs(ra.dot(Eigen::Vector3d(xb[3 * j], xb[3 * j + 1], xb[3 * j + 2]))));
+    EXPECT_GT(best, std::cos(1.0 * kDeg)) << "axis " << i;
+  }
 }
 
 // Another seed draws other RANSAC samples but, after the least-squares refinement, the same
@@ -421,6 +484,46 @@ TEST(BoxTableIV, FlatBoxTopGraspClosesAcrossItsWidth) {
   const Eigen::Vector3d closing = (top->g2 - top->g1).normalized();
   EXPECT_GT(std::abs(closing.y()), std::cos(5 * kDeg));
   EXPECT_NEAR(top->object_width, 0.12, 0.005);
+}
+
+// Noiseless faces of a box turned about an oblique axis, its largest face's normal given
+// exactly: the rectangle of the projection is exact (rotating calipers), so are the axes and
+// the extents (to rounding). A normal that is not finite falls back to CGAL's box, which still
+// holds every point and is no smaller than the box's own volume.
+TEST(BoxOrientedBox, ExactOnANoiselessBoxAndCgalFallback) {
+  const Eigen::Matrix3d rot =
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  const Eigen::Vector3d size(0.19, 0.07, 0.28), center(0.1, -0.2, 0.3);
+  std::vector<Eigen::Vector3d> pts;
+  for (int i = 0; i <= 19; ++i)  // the 19 x 28 face at local y = +0.035 and the 19 x 7 top
+    for (int j = 0; j <= 28; ++j)
+      pts.push_back(center + rot * Eigen::Vector3d(-0.095 + 0.01 * i, 0.035, -0.14 + 0.01 * j));
+  for (int i = 0; i <= 19; ++i)
+    for (int j = 0; j <= 7; ++j)
+      pts.push_back(center + rot * Eigen::Vector3d(-0.095 + 0.01 * i, -0.035 + 0.01 * j, 0.14));
+  box::OrientedBox b;
+  ASSERT_TRUE(box::oriented_box(pts, 0, rot.col(1), 0, b).ok());
+  // Rows by decreasing extent: the box's z (0.28), x (0.19), y (0.07).
+  const int order[3] = {2, 0, 1};
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(std::abs(b.axes.row(i).dot(rot.col(order[i]))), 1.0, 1e-12) << i;
+    EXPECT_NEAR(b.extents[i], size[order[i]], 1e-12) << i;
+  }
+  EXPECT_NEAR((b.axes * b.axes.transpose() - Eigen::Matrix3d::Identity()).norm(), 0.0, 1e-12);
+  EXPECT_NEAR(b.axes.determinant(), 1.0, 1e-12);
+  EXPECT_LT((b.center - center).norm(), 1e-12);
+
+  box::OrientedBox f;
+  ASSERT_TRUE(box::oriented_box(pts, 0, Eigen::Vector3d::Constant(kNaN), 3, f).ok());
+  EXPECT_NEAR(f.axes.determinant(), 1.0, 1e-9);
+  for (const Eigen::Vector3d& p : pts) {
+    const Eigen::Vector3d local = f.axes * (p - f.center);
+    for (int i = 0; i < 3; ++i) ASSERT_LE(std::abs(local[i]), f.extents[i] / 2 + 1e-9);
+  }
+  EXPECT_GE(f.extents.prod(), size.prod() * (1 - 1e-9));
+  // Too few points: a one-line error, no box.
+  const Status few = box::oriented_box({pts[0], pts[1], pts[2]}, 0, rot.col(1), 0, f);
+  EXPECT_EQ(few.code, Status::Code::kDegenerate);
 }
 
 // A single face (only the top of a box is seen): one plane, its normal toward the sensor.
