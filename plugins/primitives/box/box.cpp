@@ -146,9 +146,10 @@ class BoxPrimitive final : public Primitive {
 
   // The distance to the surface of the box the fitted planes bound: its axes are the largest
   // plane's normal, the next plane's normal made orthogonal to it (v1 when there is one plane)
-  // and their cross product; its extents are those of `points` along them. Not CGAL's oriented
-  // box (obb_*): on a 2.5D view of a box (an L of two faces) the smallest box is not unique and
-  // is often turned 10-20 degrees off the faces (measured on the mOSD box scenes).
+  // and their cross product; its extents are those of `points` along them. Not the obb_*,
+  // which a compared fit leaves out (complete()). (CGAL's optimal box, the obb_* before issue 7,
+  // was no choice either: on a 2.5D view the smallest box is not unique and CGAL's was often
+  // turned 10-20 degrees off the faces, measured on the mOSD box scenes.)
   std::vector<double> surface_distances(const PrimitiveModel& model,
                                         const std::vector<Eigen::Vector3d>& points) const override {
     auto vec3 = [&](const std::string& name, Eigen::Vector3d& v) {

@@ -10,8 +10,9 @@
 //   "centroid" [3]      b_c, the mean of the cluster points
 //   "v0" [3]            PCA eigenvector of the smallest eigenvalue (closing direction, Table IV)
 //   "v1" [3]            PCA eigenvector of the middle eigenvalue (side faces are normal to it)
-//   "obb_center" [3]    centre of CGAL's oriented bounding box of the cluster points
-//   "obb_axes" [9]      its three unit axes, one per row (right-handed)
+//   "obb_center" [3]    centre of the oriented bounding box of the cluster points (the smallest
+//                       box with a face on the largest plane)
+//   "obb_axes" [9]      its three unit axes, one per row, by decreasing extent (right-handed)
 //   "obb_extents" [3]   its full extents along those axes
 //   "num_planes" [1]    k, the number of planes found
 //   per plane i = 0..k-1, in order of extraction (largest first):

@@ -2,6 +2,7 @@
 // fitted plane (exact: the minimum-area rectangle of the projection, by rotating calipers), CGAL's
 // optimal bounding box only as a fallback (the only CGAL unit).
 #include <algorithm>
+#include <cmath>
 #include <exception>
 #include <limits>
 #include <string>
@@ -89,8 +90,9 @@ Eigen::Vector3d canonical_sign(const Eigen::Vector3d& v) {
   return v[i] < 0.0 ? Eigen::Vector3d(-v) : v;
 }
 
-// Rows sorted by decreasing extent, the first two with canonical signs, the third their cross
-// product (right-handed); then the box of every point in those axes.
+// The box of every point along `rows` (orthonormal), its rows then sorted by decreasing extent,
+// the first two with canonical signs, the third their cross product (right-handed). Each new row
+// is an old one times +-1, so the one pass over the points serves both.
 void finish_box(const Eigen::Matrix3d& rows, const std::vector<Eigen::Vector3d>& points,
                 const Eigen::Vector3d& origin, OrientedBox& box) {
   Eigen::Vector3d lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
@@ -107,16 +109,14 @@ void finish_box(const Eigen::Matrix3d& rows, const std::vector<Eigen::Vector3d>&
   r.row(0) = canonical_sign(rows.row(order[0]).transpose()).transpose();
   r.row(1) = canonical_sign(rows.row(order[1]).transpose()).transpose();
   r.row(2) = r.row(0).cross(r.row(1));
-  lo = Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity());
-  hi = -lo;
-  for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3d local = r * (p - origin);
-    lo = lo.cwiseMin(local);
-    hi = hi.cwiseMax(local);
+  Eigen::Vector3d mid;
+  for (int i = 0; i < 3; ++i) {
+    const bool flipped = r.row(i).dot(rows.row(order[i])) < 0.0;
+    box.extents[i] = ext[order[i]];
+    mid[i] = (flipped ? -0.5 : 0.5) * (lo[order[i]] + hi[order[i]]);
   }
   box.axes = r;
-  box.extents = hi - lo;
-  box.center = origin + r.transpose() * (0.5 * (lo + hi));
+  box.center = origin + r.transpose() * mid;
 }
 
 }  // namespace
