@@ -18,7 +18,7 @@ struct FitContext {
   std::uint64_t seed = 42;  // RANSAC seed: the same seed and cluster give the same model
   // True when the model only takes part in selection.method `compare`: the core scores it with
   // surface_distances() and calls complete() on it only if it wins. A plugin may then leave out
-  // what only its grasps or the output need (the box leaves out CGAL's oriented box).
+  // what only its grasps or the output need (the box leaves out its oriented box).
   bool for_comparison = false;
 };
 
