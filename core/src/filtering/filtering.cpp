@@ -229,8 +229,9 @@ struct FilterScratch {
   PointGrid voxels, nb_voxels;  // the kept points by site voxel / neighbour voxel
   PointGrid grid;               // over the points the surfaces are fitted on
   std::vector<std::pair<std::uint64_t, std::uint32_t>> site_order;  // sites by grid cell
-  std::vector<float> cand;          // one group's candidate neighbours, x y z
+  std::vector<float> cx, cy, cz;    // one group's candidate neighbours, one array per axis
   std::vector<double> cand_mass;    // and their masses
+  std::vector<float> cand_d2;       // their squared distances to one site
   Neighbourhood neighbours;
   std::vector<LocalSurface> surfaces;  // per site
   std::vector<char> surface_ok;
@@ -288,29 +289,41 @@ void fit_all(FilterScratch& s, const float* site_xyz, std::size_t num_sites,
     while (last < num_sites && s.site_order[last].first == s.site_order[first].first) ++last;
     const Eigen::Vector3i cc =
         g.coords(Eigen::Map<const Eigen::Vector3f>(site_xyz + 3 * s.site_order[first].second));
-    s.cand.clear();
+    s.cx.clear();
+    s.cy.clear();
+    s.cz.clear();
     s.cand_mass.clear();
     g.for_each_in_reach(cc, reach, [&](int j) {
       const float* p = support_xyz + 3 * static_cast<std::size_t>(j);
-      s.cand.insert(s.cand.end(), p, p + 3);
+      s.cx.push_back(p[0]);
+      s.cy.push_back(p[1]);
+      s.cz.push_back(p[2]);
       s.cand_mass.push_back(mass != nullptr ? mass[j] : 1.0);
       return true;
     });
     const std::size_t nc = s.cand_mass.size();
     nb.reserve(nc);
-    const float* cand = s.cand.data();
+    s.cand_d2.resize(nc);
+    const float* cx = s.cx.data();
+    const float* cy = s.cy.data();
+    const float* cz = s.cz.data();
+    float* d2 = s.cand_d2.data();
     for (std::size_t o = first; o < last; ++o) {
       const std::size_t i = s.site_order[o].second;
       const float qx = site_xyz[3 * i], qy = site_xyz[3 * i + 1], qz = site_xyz[3 * i + 2];
+      // The radius test's float arithmetic, branch-free so that it vectorises; then the
+      // neighbours in candidate order.
+      for (std::size_t j = 0; j < nc; ++j) {
+        const float ex = cx[j] - qx, ey = cy[j] - qy, ez = cz[j] - qz;
+        d2[j] = ex * ex + ey * ey + ez * ez;
+      }
       std::size_t k = 0;
       double sm = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
       for (std::size_t j = 0; j < nc; ++j) {
-        const float px = cand[3 * j], py = cand[3 * j + 1], pz = cand[3 * j + 2];
-        const float ex = px - qx, ey = py - qy, ez = pz - qz;
-        if (ex * ex + ey * ey + ez * ez <= r2) {
-          const double x = static_cast<double>(px) - static_cast<double>(qx);
-          const double y = static_cast<double>(py) - static_cast<double>(qy);
-          const double z = static_cast<double>(pz) - static_cast<double>(qz);
+        if (d2[j] <= r2) {
+          const double x = static_cast<double>(cx[j]) - static_cast<double>(qx);
+          const double y = static_cast<double>(cy[j]) - static_cast<double>(qy);
+          const double z = static_cast<double>(cz[j]) - static_cast<double>(qz);
           const double w = s.cand_mass[j], wx = w * x, wy = w * y;
           nb.x[k] = x;
           nb.y[k] = y;
