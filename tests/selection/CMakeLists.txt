@@ -1,5 +1,5 @@
 primgrasp_add_test(test_selection SOURCES test_selection.cpp
-  LIBS pg_stage_selection pcl_surface pcl_kdtree LABELS selection)
+  LIBS pg_stage_selection pcl_surface pcl_kdtree pcl_filters LABELS selection)
 target_include_directories(test_selection PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 
 # Not a test: prints Delta of the paper's objects for the N given on the command line

@@ -7,6 +7,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <gtest/gtest.h>
+#include <pcl/filters/voxel_grid.h>
 #include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -228,6 +229,39 @@ TEST(ScaledSelection, DeterministicForTheSameInput) {
   EXPECT_EQ(a.delta, b.delta);
   EXPECT_EQ(a.reduced, b.reduced);
   EXPECT_EQ(internal::reduce_points(pts, 700), internal::reduce_points(pts, 700));
+}
+
+// reduce_points searches its leaf with voxel_grid_count: it must be the size of PCL's output
+// exactly (any other count would pick another leaf), over leaves from 0.1 mm (most voxels hold
+// one point) to 5 cm, on a box and on a sphere far from the origin (large coordinates, where
+// float rounding of p / leaf matters).
+TEST(ScaledSelection, VoxelCountIsPclsOutputSize) {
+  SampleOptions so;
+  so.noise = 0.001;
+  const auto box = testing::sample_box({0.3, -0.2, 0.03}, testing::yaw_rotation(0.5),
+                                       {0.12, 0.08, 0.06}, so).points;
+  const auto ball = testing::sample_sphere({1.7, 2.3, 0.9}, 0.05, so).points;
+  int compared = 0;
+  for (const auto* pts : {&box, &ball}) {
+    std::vector<float> xyz;
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const auto& p : *pts) {
+      xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                             static_cast<float>(p.z())});
+      cloud->push_back(pcl::PointXYZ(xyz[xyz.size() - 3], xyz[xyz.size() - 2], xyz.back()));
+    }
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setInputCloud(cloud);
+    for (double leaf = 1e-4; leaf < 0.05; leaf *= 1.07) {
+      const float l = static_cast<float>(leaf);
+      grid.setLeafSize(l, l, l);
+      pcl::PointCloud<pcl::PointXYZ> out;
+      grid.filter(out);
+      EXPECT_EQ(internal::voxel_grid_count(xyz, l), out.size()) << "leaf " << leaf;
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 100);
 }
 
 TEST(ScaledSelection, WorkIsBoundedByMaxPoints) {

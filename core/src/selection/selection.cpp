@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
@@ -59,32 +60,86 @@ double exp_neg_unit(double t) {
   return e4 * e4;
 }
 
+std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf) {
+  const std::size_t n = xyz.size() / 3;
+  if (n == 0) return 0;
+  // pcl::VoxelGrid::applyFilter: bounds, the overflow check, then per point
+  // ijk = floor(p * (1 / leaf)) - min_b and idx = i + j * div_x + k * div_x * div_y, all in
+  // float and int as it computes them; one output point per distinct idx.
+  Eigen::Array3f lo = Eigen::Array3f::Constant(std::numeric_limits<float>::max());
+  Eigen::Array3f hi = Eigen::Array3f::Constant(std::numeric_limits<float>::lowest());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Map<const Eigen::Array3f> p(xyz.data() + 3 * i);
+    lo = lo.min(p);
+    hi = hi.max(p);
+  }
+  const float inv = 1.0f / leaf;
+  std::int64_t cells = 1;
+  Eigen::Array3i min_b, div_b;
+  for (int a = 0; a < 3; ++a) {
+    cells *= static_cast<std::int64_t>((hi[a] - lo[a]) * inv) + 1;
+    min_b[a] = static_cast<int>(std::floor(lo[a] * inv));
+    div_b[a] = static_cast<int>(std::floor(hi[a] * inv)) - min_b[a] + 1;
+  }
+  if (cells > static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max())) {
+    return n;  // PCL then returns its input unchanged
+  }
+  const int mul_y = div_b[0], mul_z = div_b[0] * div_b[1];
+  // Distinct indices by open addressing (slots hold idx + 1; 0 is empty).
+  std::size_t capacity = 16;
+  while (capacity < 2 * n) capacity <<= 1;
+  thread_local std::vector<std::uint64_t> slots;
+  slots.assign(capacity, 0);
+  std::size_t distinct = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = xyz.data() + 3 * i;
+    const int i0 = static_cast<int>(std::floor(p[0] * inv) - static_cast<float>(min_b[0]));
+    const int i1 = static_cast<int>(std::floor(p[1] * inv) - static_cast<float>(min_b[1]));
+    const int i2 = static_cast<int>(std::floor(p[2] * inv) - static_cast<float>(min_b[2]));
+    const std::uint64_t key =
+        static_cast<std::uint64_t>(static_cast<unsigned int>(i0 + i1 * mul_y + i2 * mul_z)) + 1;
+    std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & (capacity - 1);
+    while (slots[h] != 0 && slots[h] != key) h = (h + 1) & (capacity - 1);
+    if (slots[h] == 0) {
+      slots[h] = key;
+      ++distinct;
+    }
+  }
+  return distinct;
+}
+
 std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
                                            int max_points) {
   const std::size_t cap = static_cast<std::size_t>(std::max(max_points, 1));
   if (points.size() <= cap) return points;
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->resize(points.size());
+  std::vector<float> xyz(3 * points.size());
   Eigen::Vector3d lo = points.front(), hi = points.front();
   for (std::size_t i = 0; i < points.size(); ++i) {
     (*cloud)[i].getVector3fMap() = points[i].cast<float>();
+    Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * i) = points[i].cast<float>();
     lo = lo.cwiseMin(points[i]);
     hi = hi.cwiseMax(points[i]);
   }
   // A 2.5D surface keeps ~ area / leaf^2 voxels: start below the leaf of the bounding box's
-  // largest face and grow it by sqrt(count / cap) until the count fits (a few rounds).
+  // largest face and grow it by sqrt(count / cap) until the count fits (a few rounds, each a
+  // count only: the VoxelGrid runs once, at the leaf found).
   Eigen::Vector3d ext = (hi - lo).cwiseMax(1e-6);
   std::sort(ext.data(), ext.data() + 3);
   double leaf = 0.5 * std::sqrt(ext[1] * ext[2] / static_cast<double>(cap));
+  double used = leaf;
+  for (int round = 0; round < 12; ++round) {
+    used = leaf;
+    const std::size_t count = voxel_grid_count(xyz, static_cast<float>(used));
+    if (count <= cap) break;
+    leaf *= std::max(1.02, 1.01 * std::sqrt(static_cast<double>(count) / cap));
+  }
   pcl::VoxelGrid<pcl::PointXYZ> grid;
   grid.setInputCloud(cloud);
+  grid.setLeafSize(static_cast<float>(used), static_cast<float>(used), static_cast<float>(used));
   pcl::PointCloud<pcl::PointXYZ> out;
-  for (int round = 0; round < 12; ++round) {
-    grid.setLeafSize(static_cast<float>(leaf), static_cast<float>(leaf), static_cast<float>(leaf));
-    grid.filter(out);
-    if (out.size() <= cap) break;
-    leaf *= std::max(1.02, 1.01 * std::sqrt(static_cast<double>(out.size()) / cap));
-  }
+  grid.filter(out);
   // Guarantee the bound even if the leaf search did not converge: an even stride.
   const std::size_t stride = (out.size() + cap - 1) / cap;
   std::vector<Eigen::Vector3d> reduced;

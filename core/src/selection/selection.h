@@ -35,6 +35,11 @@ struct SurfaceVariation {
 SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& points,
                                    const SelectionOptions& options);
 
+// How many points pcl::VoxelGrid<PointXYZ> with cubic `leaf` would output for these points
+// (float x y z, all finite): its voxel indices, computed with its float arithmetic, counted
+// without building the centroids. Lets reduce_points search the leaf with counts alone.
+std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf);
+
 // The voxel reduction used by surface_variation: at most max_points points (max_points >= 1),
 // deterministic, the input unchanged when it has no more than max_points points.
 std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
