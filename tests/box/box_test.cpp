@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <ostream>
 #include <random>
 #include <string>
@@ -524,6 +525,81 @@ TEST(BoxOrientedBox, ExactOnANoiselessBoxAndCgalFallback) {
   // Too few points: a one-line error, no box.
   const Status few = box::oriented_box({pts[0], pts[1], pts[2]}, 0, rot.col(1), 0, f);
   EXPECT_EQ(few.code, Status::Code::kDegenerate);
+}
+
+// The rectangle (CGAL's hull and rotating calipers) against brute force on 20,000 random point
+// sets: every pair of points gives a direction, and the rectangle along it encloses them all,
+// so the smallest of those is the optimum (one of its sides lies on a hull edge). Sets: uniform
+// in a square, on the sides of a turned rectangle (ties between edges, collinear points), on a
+// small integer grid (duplicates, collinear hull points), thin slivers. Exactly collinear sets
+// have no rectangle. Tolerance: 1e-9 of the area, rounding of the corners' constructions.
+TEST(BoxOrientedBox, RectangleMatchesBruteForce) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  auto extents_along = [](const std::vector<Eigen::Vector2d>& pts, const Eigen::Vector2d& e) {
+    const Eigen::Vector2d f(-e.y(), e.x());
+    double lo_e = 1e300, hi_e = -1e300, lo_f = 1e300, hi_f = -1e300;
+    for (const Eigen::Vector2d& p : pts) {
+      lo_e = std::min(lo_e, e.dot(p)), hi_e = std::max(hi_e, e.dot(p));
+      lo_f = std::min(lo_f, f.dot(p)), hi_f = std::max(hi_f, f.dot(p));
+    }
+    return (hi_e - lo_e) * (hi_f - lo_f);
+  };
+  int checked = 0, degenerate = 0;
+  double worst = 0.0;  // largest relative excess of the area along e over the optimum
+  for (int t = 0; t < 20000; ++t) {
+    const int kind = t % 4;
+    const int n = 3 + static_cast<int>(rng() % 28);
+    std::vector<Eigen::Vector2d> pts;
+    const double a = M_PI * unit(rng), c = std::cos(a), s = std::sin(a);
+    for (int i = 0; i < n; ++i) {
+      Eigen::Vector2d p(unit(rng), unit(rng));
+      if (kind == 1) {  // on the sides of a 2 x 0.6 rectangle turned by a
+        const double along = unit(rng);
+        const int side = static_cast<int>(rng() % 4);
+        p = side == 0 ? Eigen::Vector2d(along, 0.3) : side == 1 ? Eigen::Vector2d(along, -0.3)
+          : side == 2 ? Eigen::Vector2d(1.0, 0.3 * along) : Eigen::Vector2d(-1.0, 0.3 * along);
+        p = Eigen::Vector2d(c * p.x() - s * p.y(), s * p.x() + c * p.y());
+      } else if (kind == 2) {  // a 5 x 5 integer grid
+        p = Eigen::Vector2d(static_cast<double>(rng() % 5), static_cast<double>(rng() % 5));
+      } else if (kind == 3) {  // a sliver 1000 times longer than wide
+        p = Eigen::Vector2d(c * p.x() - s * 1e-3 * p.y(), s * p.x() + c * 1e-3 * p.y());
+      }
+      pts.push_back(p);
+    }
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i)
+      for (int j = i + 1; j < n; ++j) {
+        const Eigen::Vector2d d = pts[j] - pts[i];
+        if (d.norm() > 0.0) best = std::min(best, extents_along(pts, d.normalized()));
+      }
+    Eigen::Vector2d e;
+    double area = 0.0;
+    const bool ok = box::min_area_rectangle(pts, e, area);
+    if (!(best > 1e-12)) {  // collinear to rounding (all on one side, or on one grid line)
+      if (ok) EXPECT_LE(area, 1e-12) << t;
+      if (kind == 2) EXPECT_FALSE(ok) << t;  // integers: exactly collinear, no rectangle
+      ++degenerate;
+      continue;
+    }
+    ASSERT_TRUE(ok) << t << " best " << best;
+    ASSERT_NEAR(e.norm(), 1.0, 1e-12) << t;
+    EXPECT_NEAR(area, best, 1e-9 * best) << t;
+    EXPECT_NEAR(extents_along(pts, e), best, 1e-9 * best) << t;
+    worst = std::max(worst, std::abs(extents_along(pts, e) - best) / best);
+    ++checked;
+  }
+  EXPECT_GT(checked, 19000);
+  EXPECT_GT(degenerate, 10);  // the degenerate branch was taken
+  std::printf("rectangle vs brute force: %d sets, %d collinear, worst relative area %.2g\n",
+              checked, degenerate, worst);
+  // Collinear (exactly: y = 2x on integers), a single repeated point, too few points.
+  Eigen::Vector2d e;
+  double area = 0.0;
+  EXPECT_FALSE(box::min_area_rectangle({{0, 0}, {1, 2}, {3, 6}, {2, 4}}, e, area));
+  EXPECT_FALSE(box::min_area_rectangle({{1, 1}, {1, 1}, {1, 1}}, e, area));
+  EXPECT_FALSE(box::min_area_rectangle({{0, 0}, {1, 0}}, e, area));
+  EXPECT_FALSE(box::min_area_rectangle({}, e, area));
 }
 
 // A single face (only the top of a box is seen): one plane, its normal toward the sensor.

@@ -1,6 +1,7 @@
 // Not a test: the box plugin's oriented box against the ground truth and against CGAL's optimal
 // box, on views of single boxes by the virtual sensor (Kinect noise, docs/synth.md), for the
 // figures in docs/primitives-box.md. Usage: box_obb_report [--cgal-all-points] [--no-noise]
+// [--boxes] (also each of our boxes to full precision, to compare two builds)
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -78,8 +79,9 @@ struct Stats {
 }  // namespace
 
 int main(int argc, char** argv) {
-  bool cgal_all = false, no_noise = false;
+  bool cgal_all = false, no_noise = false, boxes = false;
   for (int i = 1; i < argc; ++i) {
+    boxes = boxes || std::strcmp(argv[i], "--boxes") == 0;
     cgal_all = cgal_all || std::strcmp(argv[i], "--cgal-all-points") == 0;
     no_noise = no_noise || std::strcmp(argv[i], "--no-noise") == 0;
   }
@@ -176,6 +178,13 @@ int main(int argc, char** argv) {
                     100 * size.x(), 100 * size.y(), 100 * size.z(), yaw, x, ea.angle_deg,
                     1000 * ea.extent, 1000 * ea.center, eb.angle_deg, 1000 * eb.extent,
                     1000 * eb.center, ea.volume / eb.volume, c.points.size(), planes);
+        if (boxes) {
+          std::printf("  box");
+          for (int i = 0; i < 3; ++i)
+            std::printf(" axis %.17g %.17g %.17g extent %.17g", a.axes(i, 0), a.axes(i, 1),
+                        a.axes(i, 2), a.extents[i]);
+          std::printf(" center %.17g %.17g %.17g\n", a.center.x(), a.center.y(), a.center.z());
+        }
       }
     }
   }

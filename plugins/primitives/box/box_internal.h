@@ -45,10 +45,16 @@ struct OrientedBox {
   Eigen::Vector3d extents = Eigen::Vector3d::Zero();   // full lengths along the rows
 };
 
+// The minimum-area rectangle enclosing `points` (CGAL::convex_hull_2, then CGAL::min_rectangle_2:
+// rotating calipers on the hull, exact kernel predicates): the unit direction of one of its sides
+// and its area. False when the points' hull has no area (fewer than 3 distinct points, collinear).
+bool min_area_rectangle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& direction,
+                        double& area);
+
 // The smallest box with a face parallel to the plane of unit normal `face_normal` (the largest
 // fitted face): its in-plane axes are those of the minimum-area rectangle enclosing the point
-// budget's even subsample (at most max_points, 0: all) projected onto that plane (exact: rotating
-// calipers on the 2D hull), its third axis the normal. Rows sorted by decreasing extent, the
+// budget's even subsample (at most max_points, 0: all) projected onto that plane
+// (min_area_rectangle), its third axis the normal. Rows sorted by decreasing extent, the
 // first two with their largest component positive, the third their cross product; extents and
 // centre those of every point. Falls back to cgal_oriented_box (with `seed`) when the normal is
 // not finite or the projection has no area.

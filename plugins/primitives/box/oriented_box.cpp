@@ -1,9 +1,10 @@
 // The oriented bounding box of a cluster: the smallest box with a face parallel to the largest
-// fitted plane (exact: the minimum-area rectangle of the projection, by rotating calipers), CGAL's
-// optimal bounding box only as a fallback (the only CGAL unit).
+// fitted plane (exact: CGAL's minimum-area rectangle of the projection, by rotating calipers),
+// CGAL's optimal bounding box only as a fallback (the only CGAL unit).
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -11,6 +12,8 @@
 #include <Eigen/Dense>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/convex_hull_2.h>
+#include <CGAL/min_quadrilateral_2.h>
 #include <CGAL/optimal_bounding_box.h>
 
 #include "box_internal.h"
@@ -18,70 +21,6 @@
 
 namespace primgrasp::box {
 namespace {
-
-double cross2(const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-  return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
-}
-
-// Convex hull of `pts` (sorted in place), counter-clockwise, no collinear vertices (Andrew's
-// monotone chain).
-void hull_2d(std::vector<Eigen::Vector2d>& pts, std::vector<Eigen::Vector2d>& hull) {
-  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
-  });
-  hull.clear();
-  if (pts.size() < 3) {
-    hull = pts;
-    return;
-  }
-  hull.resize(2 * pts.size());
-  std::size_t k = 0;
-  for (std::size_t i = 0; i < pts.size(); ++i) {  // lower chain
-    while (k >= 2 && cross2(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
-    hull[k++] = pts[i];
-  }
-  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {  // upper chain
-    while (k >= t && cross2(hull[k - 2], hull[k - 1], pts[i]) <= 0.0) --k;
-    hull[k++] = pts[i];
-  }
-  hull.resize(k - 1);  // the last point is the first
-}
-
-// Minimum-area enclosing rectangle of a convex polygon (ccw, >= 3 vertices): one of its sides
-// lies on a hull edge (Freeman & Shapira 1975), found by rotating calipers in O(h). Returns the
-// unit direction of that side, or false when the polygon has no area.
-bool min_area_rectangle(const std::vector<Eigen::Vector2d>& hull, Eigen::Vector2d& direction,
-                        double& area) {
-  const std::size_t h = hull.size();
-  if (h < 3) return false;
-  auto next = [h](std::size_t i) { return i + 1 == h ? 0 : i + 1; };
-  area = std::numeric_limits<double>::infinity();
-  std::size_t right = 0, top = 0, left = 0;  // support vertices along e, along e_perp, along -e
-  for (std::size_t i = 0; i < h; ++i) {
-    const Eigen::Vector2d d = hull[next(i)] - hull[i];
-    const double len = d.norm();
-    if (!(len > 0.0)) continue;
-    const Eigen::Vector2d e = d / len, f(-e.y(), e.x());  // f points into the polygon
-    if (i == 0) {
-      for (std::size_t j = 0; j < h; ++j) {
-        if (e.dot(hull[j]) > e.dot(hull[right])) right = j;
-        if (f.dot(hull[j]) > f.dot(hull[top])) top = j;
-        if (e.dot(hull[j]) < e.dot(hull[left])) left = j;
-      }
-    } else {
-      while (e.dot(hull[next(right)]) > e.dot(hull[right])) right = next(right);
-      if (top == i) top = next(i);
-      while (f.dot(hull[next(top)]) > f.dot(hull[top])) top = next(top);
-      while (e.dot(hull[next(left)]) < e.dot(hull[left])) left = next(left);
-    }
-    const double a = (e.dot(hull[right]) - e.dot(hull[left])) * (f.dot(hull[top]) - f.dot(hull[i]));
-    if (a < area) {
-      area = a;
-      direction = e;
-    }
-  }
-  return std::isfinite(area) && area > 0.0;
-}
 
 // Eigenvector-like sign convention: the largest component positive.
 Eigen::Vector3d canonical_sign(const Eigen::Vector3d& v) {
@@ -120,6 +59,30 @@ void finish_box(const Eigen::Matrix3d& rows, const std::vector<Eigen::Vector3d>&
 }
 
 }  // namespace
+
+bool min_area_rectangle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& direction,
+                        double& area) {
+  // Exact predicates: the hull is exactly the strictly convex, counter-clockwise polygon that
+  // min_rectangle_2 requires (no collinear vertex, exactly collinear input gives < 3 vertices).
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<Kernel::Point_2> in, hull;
+  in.reserve(points.size());
+  for (const Eigen::Vector2d& p : points) in.emplace_back(p.x(), p.y());
+  hull.reserve(in.size());
+  CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
+  if (hull.size() < 3) return false;
+  // Rotating calipers on the hull (one side of the optimum lies on a hull edge, Freeman &
+  // Shapira 1975): its four corners, counter-clockwise.
+  Kernel::Point_2 corner[4];
+  CGAL::min_rectangle_2(hull.begin(), hull.end(), corner);
+  const Eigen::Vector2d a(corner[1].x() - corner[0].x(), corner[1].y() - corner[0].y());
+  const Eigen::Vector2d b(corner[2].x() - corner[1].x(), corner[2].y() - corner[1].y());
+  area = a.norm() * b.norm();
+  if (!std::isfinite(area) || !(area > 0.0)) return false;
+  // The longer side: its direction is the less affected by the corners' rounding.
+  direction = a.norm() >= b.norm() ? Eigen::Vector2d(a / a.norm()) : Eigen::Vector2d(b / b.norm());
+  return true;
+}
 
 Status cgal_oriented_box(const std::vector<Eigen::Vector3d>& search,
                          const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
@@ -179,16 +142,15 @@ Status oriented_box(const std::vector<Eigen::Vector3d>& points, int max_points,
   // the two in-plane axes.
   const Eigen::Vector3d n = face_normal.normalized();
   const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
-  std::vector<Eigen::Vector2d> projected, hull;
+  std::vector<Eigen::Vector2d> projected;
   projected.reserve(sample.size());
   for (int i : sample) {
     const Eigen::Vector3d q = points[static_cast<std::size_t>(i)] - origin;
     projected.emplace_back(u.dot(q), w.dot(q));
   }
-  hull_2d(projected, hull);
   Eigen::Vector2d e;
   double area = 0.0;
-  if (!min_area_rectangle(hull, e, area)) return cgal();  // the projection has no area
+  if (!min_area_rectangle(projected, e, area)) return cgal();  // the projection has no area
   Eigen::Matrix3d rows;
   rows.row(0) = (e.x() * u + e.y() * w).transpose();
   rows.row(1) = (-e.y() * u + e.x() * w).transpose();
