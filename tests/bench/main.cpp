@@ -25,6 +25,7 @@
 #define CALLGRIND_STOP_INSTRUMENTATION
 #endif
 
+#include "alloc_counter.h"
 #include "bench_common.h"
 #include "primgrasp/error.h"
 #include "reference_pipeline.h"
@@ -114,11 +115,17 @@ int detect_once(const std::string& scene) {
   const auto cloud = load_scene(*spec);
   const primgrasp::Detector& detector = *env().detector;
   primgrasp::Detection warm = detector.detect(*cloud);  // first-call costs stay out
+  set_alloc_counting(true);
+  const AllocCounts c0 = alloc_counts();
   CALLGRIND_START_INSTRUMENTATION;
   primgrasp::Detection d = detector.detect(*cloud);
   CALLGRIND_STOP_INSTRUMENTATION;
-  std::printf("detect-once %s: %zu objects, %.1f ms\n", scene.c_str(), d.objects.size(),
-              d.total_ms);
+  const AllocCounts c1 = alloc_counts();
+  set_alloc_counting(false);
+  std::printf("detect-once %s: %zu objects, %.1f ms, %llu heap allocations (%.2f MB)\n",
+              scene.c_str(), d.objects.size(), d.total_ms,
+              static_cast<unsigned long long>(c1.heap - c0.heap),
+              static_cast<double>(c1.heap_bytes - c0.heap_bytes) / 1e6);
   return 0;
 }
 

@@ -513,6 +513,11 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
        << fmt("%.0f", counter(a, "cxx_new_per_frame")) << " | "
        << fmt("%.0f", counter(a, "output_allocs")) << " |\n";
   }
+  md << "\nWhere they come from: `PRIMGRASP_ALLOC_TRACE=FILE primgrasp_bench "
+        "--bench-detect-once=SCENE` keeps the call stack of every allocation of one steady-state "
+        "frame and `tests/bench/alloc_sites.py FILE` groups them by call site (file:line with a "
+        "`-g` build). Which buffers live across frames: docs/architecture.md, \"Buffers across "
+        "frames\".\n";
 
   // ---- profile ------------------------------------------------------------------------------
   const std::string profile = in.profile_path.empty() ? "" : profile_excerpt(in.profile_path, 10);

@@ -11,6 +11,14 @@ namespace primgrasp::internal {
 std::vector<int> workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_base,
                                   const SupportPlane& plane, const WorkspaceOptions& workspace) {
   std::vector<int> out;
+  workspace_points(cloud, camera_to_base, plane, workspace, out);
+  return out;
+}
+
+void workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_base,
+                      const SupportPlane& plane, const WorkspaceOptions& workspace,
+                      std::vector<int>& out) {
+  out.clear();
   const Eigen::Matrix3d r = camera_to_base.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = camera_to_base.topRightCorner<3, 1>();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
@@ -29,7 +37,6 @@ std::vector<int> workspace_points(const PointCloud& cloud, const Eigen::Matrix4d
     }
     out.push_back(static_cast<int>(i));
   }
-  return out;
 }
 
 std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
@@ -40,6 +47,7 @@ std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
   // Same components as pcl::EuclideanClusterExtraction (primgrasp/euclidean_components.h),
   // without one kd-tree radius search per point.
   thread_local std::vector<float> xyz;
+  thread_local std::vector<int> sizes;
   thread_local EuclideanComponents components;
   const std::size_t n = candidates.size();
   xyz.resize(3 * n);
@@ -48,14 +56,23 @@ std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
         cloud.points[static_cast<std::size_t>(candidates[k])];
   }
   const int count = components.compute(xyz.data(), n, 3, options.tolerance);
-  // Components in the order of their first candidate (PCL's seed order), sizes filtered.
-  std::vector<std::vector<int>> all(static_cast<std::size_t>(count));
-  for (std::size_t k = 0; k < n; ++k) {
-    all[static_cast<std::size_t>(components.labels()[k])].push_back(candidates[k]);  // sorted
+  // Components in the order of their first candidate (PCL's seed order), sizes filtered: the
+  // sizes first, so that only the kept ones are stored, each allocated once.
+  const std::vector<int>& labels = components.labels();
+  sizes.assign(static_cast<std::size_t>(count), 0);
+  for (std::size_t k = 0; k < n; ++k) ++sizes[static_cast<std::size_t>(labels[k])];
+  std::vector<int>& slot = sizes;  // per component: its position in `clusters`, or -1
+  for (int& size : slot) {
+    if (size >= options.min_points && size <= options.max_points) {
+      clusters.emplace_back().reserve(static_cast<std::size_t>(size));
+      size = static_cast<int>(clusters.size()) - 1;
+    } else {
+      size = -1;
+    }
   }
-  for (std::vector<int>& c : all) {
-    const int size = static_cast<int>(c.size());
-    if (size >= options.min_points && size <= options.max_points) clusters.push_back(std::move(c));
+  for (std::size_t k = 0; k < n; ++k) {
+    const int c = slot[static_cast<std::size_t>(labels[k])];
+    if (c >= 0) clusters[static_cast<std::size_t>(c)].push_back(candidates[k]);  // sorted
   }
   std::stable_sort(clusters.begin(), clusters.end(),
                    [](const auto& a, const auto& b) { return a.size() > b.size(); });

@@ -18,6 +18,10 @@ namespace primgrasp::internal {
 // height limit (the base frame's z is then not a height above a support).
 std::vector<int> workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_base,
                                   const SupportPlane& plane, const WorkspaceOptions& workspace);
+// The same into `out` (cleared first): a buffer reused across frames.
+void workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_base,
+                      const SupportPlane& plane, const WorkspaceOptions& workspace,
+                      std::vector<int>& out);
 
 // Euclidean clusters of cloud[candidates] (pcl::EuclideanClusterExtraction), each a sorted
 // list of input indices; ordered by decreasing size.

@@ -63,8 +63,8 @@ ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& conf
   s.timings.push_back({"frame", ms_since(t0)});
 
   t0 = Clock::now();
-  const std::vector<int> candidates =
-      workspace_points(cloud, s.camera_to_base, s.support_plane, config.workspace);
+  thread_local std::vector<int> candidates;  // reused across frames
+  workspace_points(cloud, s.camera_to_base, s.support_plane, config.workspace, candidates);
   out.raw = euclidean_clusters(cloud, candidates, config.clustering);
   s.timings.push_back({"clustering", ms_since(t0)});
   return out;

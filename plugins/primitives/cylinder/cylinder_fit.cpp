@@ -10,6 +10,7 @@
 #include <vector>
 
 #include <Eigen/Eigenvalues>
+#include <Eigen/QR>
 #include <ceres/ceres.h>
 #include <ceres/manifold.h>
 
@@ -35,8 +36,31 @@ using Model = pcl::SampleConsensusModelCylinder<pcl::PointXYZ, pcl::Normal>;
 
 constexpr int kMinPoints = 20;  // below this neither normals nor a 7-parameter fit are meaningful
 
+// Buffers of one fit, kept per thread across fits and frames (fit is const and may run on
+// several threads at once): a reused buffer allocates only when a cluster outgrows it.
+struct FitScratch {
+  std::vector<float> xyz;                    // build_cells' points as floats
+  PointGrid grid;                            // build_cells' grid
+  std::vector<int> budget, sample_points, inliers, all, in, wall, rest, wall_axis, cap, use_cap;
+  std::vector<char> is_inlier;
+  pcl::Indices usable, sample, ransac_inliers;
+  // The clouds the PCL model reads; it holds them by shared pointer only during the fit.
+  std::shared_ptr<pcl::PointCloud<pcl::PointXYZ>> cloud =
+      std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  std::shared_ptr<pcl::PointCloud<pcl::Normal>> normals =
+      std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  std::vector<Eigen::Vector2d> flat, use;     // circle_about_axis
+  std::vector<double> res, sorted, lhs;       // residuals, their sorted copy, the LS matrix
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
+};
+FitScratch& fit_scratch() {
+  thread_local FitScratch s;
+  return s;
+}
+
 // PCL's cylinder model with two changes that leave every RANSAC decision as it was:
 // - PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
+// (And its always-true model constraint takes the coefficients by reference, not by copy.)
 // - countWithinDistance, where RANSAC spends its time, counts the same points with the same
 //   arithmetic, but visits the points cell by cell (cubes of side `cell`, built once): a cell
 //   whose every point is farther from the cylinder's shell than the distance test allows is
@@ -48,6 +72,9 @@ class SeededCylinderModel : public Model {
                       const pcl::Indices& indices, std::uint64_t seed, double cell)
       : Model(cloud, indices) {
     rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
+    // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
+    // hypothesis. The same constraint by reference.
+    custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
     build_cells(cell);
   }
 
@@ -124,13 +151,17 @@ class SeededCylinderModel : public Model {
   // The model's points bucketed by cube of side `cell` (PointGrid), in cell order.
   void build_cells(double cell) {
     const pcl::Indices& indices = *indices_;
-    std::vector<float> xyz(3 * indices.size());
+    FitScratch& s = fit_scratch();
+    std::vector<float>& xyz = s.xyz;
+    xyz.resize(3 * indices.size());
     for (std::size_t k = 0; k < indices.size(); ++k) {
       Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * k) = (*input_)[indices[k]].getVector3fMap();
     }
-    PointGrid grid;
+    PointGrid& grid = s.grid;
     grid.build(xyz.data(), indices.size(), 3, cell);
     by_cell_.clear();
+    by_cell_.reserve(indices.size());
+    cells_.reserve(grid.num_cells());
     for (std::uint32_t c = 0; c < grid.num_cells(); ++c) {
       Cell out{Eigen::Vector3d::Zero(), 0.0, static_cast<int>(by_cell_.size()), 0};
       Eigen::Vector3d lo = Eigen::Vector3d::Constant(INFINITY), hi = -lo;
@@ -170,18 +201,36 @@ double surface_distance(const Cyl& c, const Eigen::Vector3d& p) {
 // Levenberg-Marquardt over (point on axis, unit axis on S^2, bounded radius).
 bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inliers,
             const CylinderOptions& o, Cyl& c) {
-  double point[3] = {c.point.x(), c.point.y(), c.point.z()};
-  double axis[3] = {c.axis.x(), c.axis.y(), c.axis.z()};
-  double radius = std::clamp(c.radius, o.radius_min, o.radius_max);
-  ceres::Problem problem;
+  // The problem is kept per thread across refinements: its parameter blocks (with the axis'
+  // manifold) stay, only the residual block is replaced. Solving it is solving a new problem
+  // with the same blocks in the same order (Ceres reads the parameters from their arrays).
+  struct Lm {
+    static ceres::Problem::Options problem_options() {
+      ceres::Problem::Options p;
+      p.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // `cost`, reused
+      return p;
+    }
+    ceres::Problem problem{problem_options()};
+    cylinder_detail::CylinderResiduals cost;
+    double point[3] = {0, 0, 0}, axis[3] = {0, 0, 1}, radius = 0.0;
+    ceres::ResidualBlockId block = nullptr;
+  };
+  thread_local Lm lm;
+  double* const point = lm.point;
+  double* const axis = lm.axis;
+  double& radius = lm.radius;
+  point[0] = c.point.x(), point[1] = c.point.y(), point[2] = c.point.z();
+  axis[0] = c.axis.x(), axis[1] = c.axis.y(), axis[2] = c.axis.z();
+  radius = std::clamp(c.radius, o.radius_min, o.radius_max);
+  ceres::Problem& problem = lm.problem;
+  if (lm.block != nullptr) problem.RemoveResidualBlock(lm.block);
   // One block of every inlier's Huber-robustified residual (cylinder_residuals.h).
-  problem.AddResidualBlock(
-      new cylinder_detail::CylinderResiduals(pts, inliers, o.distance_threshold), nullptr,
-      point, axis, &radius);
-  problem.SetManifold(axis, new ceres::SphereManifold<3>());
+  lm.cost.reset(pts, inliers, o.distance_threshold);
+  lm.block = problem.AddResidualBlock(&lm.cost, nullptr, point, axis, &radius);
+  if (!problem.HasManifold(axis)) problem.SetManifold(axis, new ceres::SphereManifold<3>());
   problem.SetParameterLowerBound(&radius, 0, o.radius_min);
   problem.SetParameterUpperBound(&radius, 0, o.radius_max);
-  const ceres::Solver::Options options = plugin_support::levenberg_marquardt_options();
+  static const ceres::Solver::Options options = plugin_support::levenberg_marquardt_options();
   ceres::Solver::Summary summary;
   ceres::Solve(options, &problem, &summary);
   if (!summary.IsSolutionUsable()) return false;
@@ -197,12 +246,12 @@ bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inl
 // cap (its normals bend toward the axis) out of c_c and c_h (Fig. 5).
 constexpr double kMaxNormalAngleDeg = 30.0;
 
-// Among `candidates` (indices into pts), ascending.
-std::vector<int> collect_inliers(const std::vector<Eigen::Vector3d>& pts,
-                                 const pcl::PointCloud<pcl::Normal>& normals, const Cyl& c,
-                                 double threshold, const std::vector<int>& candidates) {
+// Among `candidates` (indices into pts), ascending, into `inliers` (not one of `candidates`).
+void collect_inliers(const std::vector<Eigen::Vector3d>& pts,
+                     const pcl::PointCloud<pcl::Normal>& normals, const Cyl& c, double threshold,
+                     const std::vector<int>& candidates, std::vector<int>& inliers) {
   const double min_cos = std::cos(kMaxNormalAngleDeg * M_PI / 180.0);
-  std::vector<int> inliers;
+  inliers.clear();
   for (const int i : candidates) {
     if (std::abs(surface_distance(c, pts[i])) > threshold) continue;
     const Eigen::Vector3d n = normals[i].getNormalVector3fMap().cast<double>();
@@ -213,7 +262,6 @@ std::vector<int> collect_inliers(const std::vector<Eigen::Vector3d>& pts,
     }
     inliers.push_back(static_cast<int>(i));
   }
-  return inliers;
 }
 
 // How many of `candidates` (ascending) lie on the closed cylinder: `wall`, their wall inliers
@@ -229,7 +277,8 @@ std::size_t on_solid_count(const std::vector<Eigen::Vector3d>& pts, const Cyl& c
     t_lo = std::min(t_lo, t);
     t_hi = std::max(t_hi, t);
   }
-  std::vector<int> rest;
+  std::vector<int>& rest = fit_scratch().rest;
+  rest.clear();
   std::set_difference(candidates.begin(), candidates.end(), wall.begin(), wall.end(),
                       std::back_inserter(rest));
   std::size_t on_solid = wall.size();
@@ -243,19 +292,19 @@ std::size_t on_solid_count(const std::vector<Eigen::Vector3d>& pts, const Cyl& c
   return on_solid;
 }
 
-// The trimming rule of the circle and cap-plane fits below: the entries of `all` whose residual
-// is at most max(floor, 2.5 x the median residual).
+// The trimming rule of the circle and cap-plane fits below: into `kept`, the entries of `all`
+// whose residual is at most max(floor, 2.5 x the median residual).
 template <typename T>
-std::vector<T> trim_by_residual(const std::vector<T>& all, const std::vector<double>& residuals,
-                                double floor) {
-  std::vector<double> sorted = residuals;
+void trim_by_residual(const std::vector<T>& all, const std::vector<double>& residuals,
+                      double floor, std::vector<T>& kept) {
+  std::vector<double>& sorted = fit_scratch().sorted;
+  sorted.assign(residuals.begin(), residuals.end());
   std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
   const double keep = std::max(floor, 2.5 * sorted[sorted.size() / 2]);
-  std::vector<T> kept;
+  kept.clear();
   for (std::size_t i = 0; i < all.size(); ++i) {
     if (residuals[i] <= keep) kept.push_back(all[i]);
   }
-  return kept;
 }
 
 // Least-squares circle of the points projected on the plane normal to `axis` (algebraic fit,
@@ -265,25 +314,31 @@ std::vector<T> trim_by_residual(const std::vector<T>& all, const std::vector<dou
 bool circle_about_axis(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& wall,
                        const Eigen::Vector3d& axis, const CylinderOptions& o, Cyl& out) {
   const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
-  std::vector<Eigen::Vector2d> flat;
+  FitScratch& s = fit_scratch();
+  std::vector<Eigen::Vector2d>& flat = s.flat;
+  flat.clear();
   for (int i : wall) flat.emplace_back(pts[i].dot(u), pts[i].dot(v));
-  std::vector<Eigen::Vector2d> use = flat;
+  std::vector<Eigen::Vector2d>& use = s.use;
+  use.assign(flat.begin(), flat.end());
   Eigen::Vector2d centre = Eigen::Vector2d::Zero();
   double radius = 0.0;
   for (int round = 0; round < 6; ++round) {
     if (use.size() < 10) return false;
-    Eigen::MatrixXd M(use.size(), 3);
-    Eigen::VectorXd b(use.size());
+    const Eigen::Index rows = static_cast<Eigen::Index>(use.size());
+    s.lhs.resize(4 * use.size());  // the matrix (column-major), then the right-hand side
+    Eigen::Map<Eigen::MatrixXd> M(s.lhs.data(), rows, 3);
+    Eigen::Map<Eigen::VectorXd> b(s.lhs.data() + 3 * use.size(), rows);
     for (std::size_t i = 0; i < use.size(); ++i) {
       M.row(static_cast<Eigen::Index>(i)) << 2 * use[i].x(), 2 * use[i].y(), 1.0;
       b(static_cast<Eigen::Index>(i)) = use[i].squaredNorm();
     }
-    const Eigen::Vector3d x = M.colPivHouseholderQr().solve(b);
+    const Eigen::Vector3d x = s.qr.compute(M).solve(b);
     centre = x.head<2>();
     radius = std::sqrt(std::max(0.0, x(2) + centre.squaredNorm()));
-    std::vector<double> res;
+    std::vector<double>& res = s.res;
+    res.clear();
     for (const Eigen::Vector2d& q : flat) res.push_back(std::abs((q - centre).norm() - radius));
-    use = trim_by_residual(flat, res, 0.5 * o.distance_threshold);
+    trim_by_residual(flat, res, 0.5 * o.distance_threshold, use);
   }
   if (!(std::isfinite(radius) && radius >= o.radius_min && radius <= o.radius_max)) return false;
   double along = 0.0;
@@ -304,8 +359,10 @@ bool circle_about_axis(const std::vector<Eigen::Vector3d>& pts, const std::vecto
 void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
                      const pcl::PointCloud<pcl::Normal>& normals, const CylinderOptions& o,
                      const std::vector<int>& sample, Cyl& c) {
-  auto wall_points = [&](const Eigen::Vector3d& axis) {
-    std::vector<int> w;
+  FitScratch& s = fit_scratch();
+  auto wall_points = [&](const Eigen::Vector3d& axis) -> const std::vector<int>& {
+    std::vector<int>& w = s.wall_axis;
+    w.clear();
     for (int i : sample) {
       const Eigen::Vector3d n = normals[i].getNormalVector3fMap().cast<double>();
       if (n.allFinite() && std::abs(n.normalized().dot(axis)) < std::cos(M_PI / 6)) w.push_back(i);
@@ -313,8 +370,8 @@ void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
     return w;
   };
   auto solid = [&](const Cyl& h) {
-    return on_solid_count(pts, h, o.distance_threshold, sample,
-                          collect_inliers(pts, normals, h, o.distance_threshold, sample));
+    collect_inliers(pts, normals, h, o.distance_threshold, sample, s.wall);
+    return on_solid_count(pts, h, o.distance_threshold, sample, s.wall);
   };
   std::size_t best = solid(c);
   const Cyl start = c;
@@ -325,12 +382,13 @@ void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
   Cyl h;
   if (circle_about_axis(pts, wall_points(start.axis), start.axis, o, h)) {
     for (int round = 0; round < 2; ++round) {
-      const std::vector<int> in = collect_inliers(pts, normals, h, o.distance_threshold, sample);
-      if (in.size() < 7 || !refine(pts, in, o, h)) break;
+      collect_inliers(pts, normals, h, o.distance_threshold, sample, s.in);
+      if (s.in.size() < 7 || !refine(pts, s.in, o, h)) break;
     }
     consider(h);
   }
-  std::vector<int> cap;
+  std::vector<int>& cap = s.cap;
+  cap.clear();
   for (int i : sample) {
     const Eigen::Vector3d n = normals[i].getNormalVector3fMap().cast<double>();
     if (n.allFinite() && std::abs(n.normalized().dot(start.axis)) > std::cos(M_PI / 9)) {
@@ -341,7 +399,8 @@ void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
   // Least-squares plane of the cap points, refitted 5 times on those within
   // max(threshold / 2, 2.5 x the median distance) of it: the lid, not other up-facing points.
   Eigen::Vector3d axis = start.axis;
-  std::vector<int> use = cap;
+  std::vector<int>& use = s.use_cap;
+  use.assign(cap.begin(), cap.end());
   for (int round = 0; round < 6 && use.size() >= 10; ++round) {
     Eigen::Vector3d mean = Eigen::Vector3d::Zero();
     for (int i : use) mean += pts[i];
@@ -349,9 +408,10 @@ void best_hypothesis(const std::vector<Eigen::Vector3d>& pts,
     Eigen::Matrix3d cov = Eigen::Matrix3d::Zero();
     for (int i : use) cov += (pts[i] - mean) * (pts[i] - mean).transpose();
     axis = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvectors().col(0);
-    std::vector<double> res;
+    std::vector<double>& res = s.res;
+    res.clear();
     for (int i : cap) res.push_back(std::abs((pts[i] - mean).dot(axis)));
-    use = trim_by_residual(cap, res, 0.5 * o.distance_threshold);
+    trim_by_residual(cap, res, 0.5 * o.distance_threshold, use);
   }
   if (!axis.allFinite()) return;
   if (axis.dot(start.axis) < 0) axis = -axis;
@@ -422,13 +482,16 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     return result;
   }
 
-  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  FitScratch& s = fit_scratch();
+  const std::shared_ptr<pcl::PointCloud<pcl::PointXYZ>>& cloud = s.cloud;
+  cloud->clear();
   cloud->reserve(n);
   for (const Eigen::Vector3d& p : pts) {
     cloud->push_back(pcl::PointXYZ(static_cast<float>(p.x()), static_cast<float>(p.y()),
                                    static_cast<float>(p.z())));
   }
-  auto normals = std::make_shared<pcl::PointCloud<pcl::Normal>>();
+  const std::shared_ptr<pcl::PointCloud<pcl::Normal>>& normals = s.normals;
+  normals->clear();
   bool have_normals = cluster.normals.size() == n;
   for (std::size_t i = 0; have_normals && i < n; ++i) {
     have_normals = cluster.normals[i].allFinite();
@@ -446,7 +509,8 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     estimation.setKSearch(std::min<int>(o.normal_neighbors, static_cast<int>(n) - 1));
     estimation.compute(*normals);
   }
-  pcl::Indices usable;  // points with a finite normal
+  pcl::Indices& usable = s.usable;  // points with a finite normal
+  usable.clear();
   for (std::size_t i = 0; i < n; ++i) {
     const pcl::Normal& m = (*normals)[i];
     if (std::isfinite(m.normal_x) && std::isfinite(m.normal_y) && std::isfinite(m.normal_z)) {
@@ -462,10 +526,10 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
 
   // RANSAC hypothesis with the paper's radius limits, on the point budget's even subsample of
   // the points with a normal (the model's indices; its inliers are cluster indices).
-  pcl::Indices sample;
-  for (const int k : plugin_support::even_sample(usable.size(), o.max_points)) {
-    sample.push_back(usable[static_cast<std::size_t>(k)]);
-  }
+  pcl::Indices& sample = s.sample;
+  sample.clear();
+  plugin_support::even_sample(usable.size(), o.max_points, s.budget);
+  for (const int k : s.budget) sample.push_back(usable[static_cast<std::size_t>(k)]);
   // Cells of twice the distance threshold: about the shell's width, a few points per cell.
   auto model =
       std::make_shared<SeededCylinderModel>(cloud, sample, seed, 2.0 * o.distance_threshold);
@@ -476,7 +540,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   ransac.setMaxIterations(o.max_iterations);
   ransac.setNumberOfThreads(-1);  // sequential: deterministic
   Eigen::VectorXf coeff;
-  pcl::Indices ransac_inliers;
+  pcl::Indices& ransac_inliers = s.ransac_inliers;
   if (!ransac.computeModel()) {
     result.status = error(Status::Code::kNoModel,
                           fmt("RANSAC found no cylinder with radius in [%.3f, %.3f] m",
@@ -495,23 +559,26 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
 
   // Refine on the RANSAC inliers, re-collect inliers by distance among the subsample, refine
   // once more; then the final inliers among every point.
-  const std::vector<int> sample_points(sample.begin(), sample.end());
-  std::vector<int> inliers(ransac_inliers.begin(), ransac_inliers.end());
+  const std::vector<int>& sample_points = s.sample_points;
+  s.sample_points.assign(sample.begin(), sample.end());
+  std::vector<int>& inliers = s.inliers;
+  inliers.assign(ransac_inliers.begin(), ransac_inliers.end());
   for (int round = 0; round < 2; ++round) {
     if (!refine(pts, inliers, o, c)) {
       result.status = error(Status::Code::kInternal, "Levenberg-Marquardt refinement failed");
       return result;
     }
-    inliers = collect_inliers(pts, *normals, c, o.distance_threshold, sample_points);
+    collect_inliers(pts, *normals, c, o.distance_threshold, sample_points, inliers);
     if (inliers.size() < 7) break;
   }
-  std::vector<int> all(n);
+  std::vector<int>& all = s.all;
+  all.resize(n);
   std::iota(all.begin(), all.end(), 0);
   // The plugin's acceptance on every point: enough inliers, enough of the cluster on the closed
   // cylinder, wall or cap (on_solid_count: counting the wall alone rejected every short tin or
   // bowl, synthetic Ø90-160 x 40-80 mm: 25-37% wall), and enough of the circumference.
   auto accept = [&](const Cyl& h, std::vector<int>& in) {
-    in = collect_inliers(pts, *normals, h, o.distance_threshold, all);
+    collect_inliers(pts, *normals, h, o.distance_threshold, all, in);
     if (in.size() < static_cast<std::size_t>(kMinPoints)) {
       return error(Status::Code::kNoModel, std::to_string(in.size()) +
                                                " inliers after refinement, need " +
@@ -570,7 +637,8 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   const double c_h = t_max - t_min;
   const double rmse = std::sqrt(sq / static_cast<double>(inliers.size()));
 
-  std::vector<char> is_inlier(n, 0);
+  std::vector<char>& is_inlier = s.is_inlier;
+  is_inlier.assign(n, 0);
   for (int i : inliers) is_inlier[i] = 1;
   const cylinder_detail::Protrusion protrusion = cylinder_detail::find_protrusion(
       pts, is_inlier, c_c, c.axis, c.radius, t_min - t_mean, t_max - t_mean, o.protrusion);
@@ -588,7 +656,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   add_param(m, "protrusion_direction", protrusion.direction);
   add_param(m, "protrusion_points",
             std::vector<double>(protrusion.points.begin(), protrusion.points.end()));
-  m.inliers = std::move(inliers);
+  m.inliers.assign(inliers.begin(), inliers.end());
   m.rmse = rmse;
   if (!(c_c.allFinite() && std::isfinite(c_h) && std::isfinite(rmse))) {
     result.status = error(Status::Code::kInternal, "non-finite model");

@@ -22,10 +22,20 @@ namespace primgrasp::cylinder_detail {
 class CylinderResiduals : public ceres::CostFunction {
  public:
   CylinderResiduals(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices,
-                    double huber)
-      : points_(points), indices_(indices), huber_(huber) {
-    set_num_residuals(static_cast<int>(indices.size()));
+                    double huber) {
     *mutable_parameter_block_sizes() = {3, 3, 1};
+    reset(points, indices, huber);
+  }
+  CylinderResiduals() { *mutable_parameter_block_sizes() = {3, 3, 1}; }  // no residual yet
+
+  // Other points / indices (held by reference: they outlive every Evaluate) for a reused
+  // object; only while it is in no ceres::Problem (remove its residual block first).
+  void reset(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices,
+             double huber) {
+    points_ = &points;
+    indices_ = &indices;
+    huber_ = huber;
+    set_num_residuals(static_cast<int>(indices.size()));
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
@@ -33,8 +43,10 @@ class CylinderResiduals : public ceres::CostFunction {
     const Eigen::Map<const Eigen::Vector3d> c(parameters[0]);
     const Eigen::Map<const Eigen::Vector3d> a(parameters[1]);
     const double radius = parameters[2][0];
-    for (std::size_t i = 0; i < indices_.size(); ++i) {
-      const Eigen::Vector3d d = points_[static_cast<std::size_t>(indices_[i])] - c;
+    const std::vector<Eigen::Vector3d>& points = *points_;
+    const std::vector<int>& indices = *indices_;
+    for (std::size_t i = 0; i < indices.size(); ++i) {
+      const Eigen::Vector3d d = points[static_cast<std::size_t>(indices[i])] - c;
       const double t = d.dot(a);
       const Eigen::Vector3d e = d - t * a;
       // The tiny constant keeps the derivative finite for a point exactly on the axis.
@@ -56,9 +68,9 @@ class CylinderResiduals : public ceres::CostFunction {
   }
 
  private:
-  const std::vector<Eigen::Vector3d>& points_;
-  const std::vector<int>& indices_;
-  double huber_;
+  const std::vector<Eigen::Vector3d>* points_ = nullptr;
+  const std::vector<int>* indices_ = nullptr;
+  double huber_ = 0.0;
 };
 
 }  // namespace primgrasp::cylinder_detail

@@ -6,13 +6,26 @@
 #include "primgrasp/euclidean_components.h"
 
 namespace primgrasp::cylinder_detail {
+namespace {
+
+// Buffers kept per thread across calls (the fit may run on several threads at once).
+struct ProtrusionScratch {
+  std::vector<int> candidates, size, biggest;
+  std::vector<float> xyz;
+  EuclideanComponents components;
+};
+
+}  // namespace
 
 Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
                            const std::vector<char>& is_inlier, const Eigen::Vector3d& center,
                            const Eigen::Vector3d& axis, double radius, double t_min,
                            double t_max, const CylinderOptions::Protrusion& options) {
   Protrusion out;
-  std::vector<int> candidates;
+  thread_local ProtrusionScratch scratch;
+  ProtrusionScratch& s = scratch;
+  std::vector<int>& candidates = s.candidates;
+  candidates.clear();
   for (std::size_t i = 0; i < points.size(); ++i) {
     if (is_inlier[i]) continue;
     const Eigen::Vector3d d = points[i] - center;
@@ -26,13 +39,15 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
   // Euclidean clusters of the candidates (two are linked within cluster_tolerance, as PCL's
   // EuclideanClusterExtraction links them): the biggest component of at least min_points; of
   // equal ones, the one whose first candidate comes first.
-  std::vector<float> xyz(3 * candidates.size());
+  std::vector<float>& xyz = s.xyz;
+  xyz.resize(3 * candidates.size());
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * k) = points[candidates[k]].cast<float>();
   }
-  EuclideanComponents components;
+  EuclideanComponents& components = s.components;
   const int count = components.compute(xyz.data(), candidates.size(), 3, options.cluster_tolerance);
-  std::vector<int> size(static_cast<std::size_t>(count), 0);
+  std::vector<int>& size = s.size;
+  size.assign(static_cast<std::size_t>(count), 0);
   for (const int label : components.labels()) ++size[static_cast<std::size_t>(label)];
   int best = -1;
   for (int c = 0; c < count; ++c) {
@@ -41,13 +56,15 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
       best = c;
     }
   }
-  std::vector<int> biggest;  // indices into candidates
+  std::vector<int>& biggest = s.biggest;  // indices into candidates
+  biggest.clear();
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     if (components.labels()[k] == best) biggest.push_back(static_cast<int>(k));
   }
   if (biggest.empty()) return out;
 
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+  out.points.reserve(biggest.size());
   for (int j : biggest) {
     out.points.push_back(candidates[static_cast<std::size_t>(j)]);
     centroid += points[candidates[static_cast<std::size_t>(j)]];

@@ -35,6 +35,9 @@ class SeededSphereModel : public pcl::SampleConsensusModelSphere<pcl::PointXYZ> 
   SeededSphereModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, std::uint64_t seed)
       : pcl::SampleConsensusModelSphere<pcl::PointXYZ>(cloud, false) {
     rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
+    // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
+    // hypothesis. The same constraint by reference.
+    custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
   }
 };
 
@@ -81,7 +84,9 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
 
   // RANSAC hypothesis in coordinates centred on the mean, for float precision, on the point
   // budget's even subsample (sample index k is cluster point sample[k]).
-  const std::vector<int> sample = plugin_support::even_sample(points.size(), o.max_points);
+  // Buffers kept per thread across fits (fit is const and may run on several threads at once).
+  thread_local std::vector<int> sample, kept;
+  plugin_support::even_sample(points.size(), o.max_points, sample);
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->resize(sample.size());
   for (std::size_t k = 0; k < sample.size(); ++k) {
@@ -99,18 +104,35 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
     return out;
   }
   ransac.getModelCoefficients(coeff);
-  double c[3] = {coeff[0] + mean.x(), coeff[1] + mean.y(), coeff[2] + mean.z()};
-  double r[1] = {std::clamp(static_cast<double>(coeff[3]), o.radius_min, o.radius_max)};
-
-  // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards).
-  ceres::Problem problem;
-  std::vector<int> refined;  // cluster indices of the RANSAC inliers, one residual block
-  refined.reserve(ransac_inliers.size());
-  for (const auto k : ransac_inliers) refined.push_back(static_cast<int>(sample[k]));
-  problem.AddResidualBlock(new SphereResiduals(points, std::move(refined)), nullptr, c, r);
+  // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards). The
+  // problem is kept per thread across fits: its parameter blocks stay, only the residual block
+  // is replaced (solving it is solving a new problem with the same blocks in the same order).
+  struct Lm {
+    static ceres::Problem::Options problem_options() {
+      ceres::Problem::Options p;
+      p.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // `cost`, reused
+      return p;
+    }
+    ceres::Problem problem{problem_options()};
+    SphereResiduals cost;
+    std::vector<int> refined;  // cluster indices of the RANSAC inliers, one residual block
+    double c[3] = {0, 0, 0}, r[1] = {0};
+    ceres::ResidualBlockId block = nullptr;
+  };
+  thread_local Lm lm;
+  double* const c = lm.c;
+  double* const r = lm.r;
+  c[0] = coeff[0] + mean.x(), c[1] = coeff[1] + mean.y(), c[2] = coeff[2] + mean.z();
+  r[0] = std::clamp(static_cast<double>(coeff[3]), o.radius_min, o.radius_max);
+  ceres::Problem& problem = lm.problem;
+  if (lm.block != nullptr) problem.RemoveResidualBlock(lm.block);
+  lm.refined.clear();
+  for (const auto k : ransac_inliers) lm.refined.push_back(static_cast<int>(sample[k]));
+  lm.cost.reset(points, lm.refined);
+  lm.block = problem.AddResidualBlock(&lm.cost, nullptr, c, r);
   problem.SetParameterLowerBound(r, 0, o.radius_min);
   problem.SetParameterUpperBound(r, 0, o.radius_max);
-  const ceres::Solver::Options so = plugin_support::levenberg_marquardt_options();
+  static const ceres::Solver::Options so = plugin_support::levenberg_marquardt_options();
   ceres::Solver::Summary summary;
   ceres::Solve(so, &problem, &summary);
   Eigen::Vector3d center(c[0], c[1], c[2]);
@@ -122,13 +144,15 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
 
   // Inliers of the refined sphere over the whole cluster, and their RMSE.
   double sq = 0.0;
+  kept.clear();
   for (int i = 0; i < n; ++i) {
     const double d = (points[i] - center).norm() - radius;
     if (std::abs(d) <= o.distance_threshold) {
-      out.model.inliers.push_back(i);
+      kept.push_back(i);
       sq += d * d;
     }
   }
+  out.model.inliers.assign(kept.begin(), kept.end());
   const double ratio = static_cast<double>(out.model.inliers.size()) / n;
   if (out.model.inliers.size() < 4 || ratio < o.min_inlier_ratio) {
     char b[160];

@@ -15,17 +15,28 @@ namespace primgrasp::sphere_detail {
 class SphereResiduals : public ceres::CostFunction {
  public:
   SphereResiduals(const std::vector<Eigen::Vector3d>& points, std::vector<int> indices)
-      : points_(points), indices_(std::move(indices)) {
-    set_num_residuals(static_cast<int>(indices_.size()));
+      : own_indices_(std::move(indices)) {
     *mutable_parameter_block_sizes() = {3, 1};
+    reset(points, own_indices_);
+  }
+  SphereResiduals() { *mutable_parameter_block_sizes() = {3, 1}; }  // no residual yet
+
+  // Other points / indices (held by reference: they outlive every Evaluate) for a reused
+  // object; only while it is in no ceres::Problem (remove its residual block first).
+  void reset(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices) {
+    points_ = &points;
+    indices_ = &indices;
+    set_num_residuals(static_cast<int>(indices.size()));
   }
 
   bool Evaluate(double const* const* parameters, double* residuals,
                 double** jacobians) const override {
     const Eigen::Map<const Eigen::Vector3d> c(parameters[0]);
     const double radius = parameters[1][0];
-    for (std::size_t i = 0; i < indices_.size(); ++i) {
-      const Eigen::Vector3d d = points_[static_cast<std::size_t>(indices_[i])] - c;
+    const std::vector<Eigen::Vector3d>& points = *points_;
+    const std::vector<int>& indices = *indices_;
+    for (std::size_t i = 0; i < indices.size(); ++i) {
+      const Eigen::Vector3d d = points[static_cast<std::size_t>(indices[i])] - c;
       // The tiny constant keeps the derivative finite for a point exactly at the centre.
       const double norm = std::sqrt(d.squaredNorm() + 1e-18);
       residuals[i] = norm - radius;
@@ -37,8 +48,9 @@ class SphereResiduals : public ceres::CostFunction {
   }
 
  private:
-  const std::vector<Eigen::Vector3d>& points_;
-  std::vector<int> indices_;
+  std::vector<int> own_indices_;  // the constructor's
+  const std::vector<Eigen::Vector3d>* points_ = nullptr;
+  const std::vector<int>* indices_ = nullptr;
 };
 
 }  // namespace primgrasp::sphere_detail
