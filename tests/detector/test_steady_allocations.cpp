@@ -8,10 +8,12 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
 
 #include "../bench/alloc_counter.h"
 #include "primgrasp/config.h"
 #include "primgrasp/detector.h"
+#include "primgrasp/output.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/synth.h"
 
@@ -38,6 +40,14 @@ objects:
 // hypotheses): such a regression fails it.
 constexpr std::uint64_t kBound = 5000;
 
+// The Detection without its measured times.
+nlohmann::json comparable(const Detection& d) {
+  nlohmann::json j = detection_to_json(d, /*with_indices=*/true);
+  j.erase("timing_ms");
+  j.erase("total_ms");
+  return j;
+}
+
 TEST(SteadyAllocations, ReusedDetectorAllocatesAFixedSmallAmountPerFrame) {
   const PointCloud cloud = render_scene_string(kScene, "alloc_scene").cloud;
   PluginRegistry registry;
@@ -52,12 +62,15 @@ TEST(SteadyAllocations, ReusedDetectorAllocatesAFixedSmallAmountPerFrame) {
   { const Detection copy = warm; }
   const bench::AllocCounts c1 = bench::alloc_counts();
   std::uint64_t per_frame[3];
+  Detection last;
   for (std::uint64_t& count : per_frame) {
     const bench::AllocCounts before = bench::alloc_counts();
-    { const Detection d = detector.detect(cloud); }
+    last = detector.detect(cloud);
     count = bench::alloc_counts().heap - before.heap;
   }
   bench::set_alloc_counting(false);
+  // The buffers kept from frame to frame change no result.
+  EXPECT_EQ(comparable(last), comparable(warm));
   const std::uint64_t output = c1.heap - c0.heap;
   std::printf("steady state: %llu heap allocations per frame, a copy of the output %llu\n",
               static_cast<unsigned long long>(per_frame[0]),
