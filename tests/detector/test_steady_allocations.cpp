@@ -1,8 +1,8 @@
 // Issue 7's "steady state: no allocation per frame beyond the output": a Detector reused across
-// frames of a synthetic scene makes the same number of heap allocations every frame, and that
-// number stays below a bound (the reasons for it: kBound below). Counted with the bench's
-// counter (tests/bench/alloc_counter.cpp: malloc family and operator new replaced in this
-// executable only, counting only between set_alloc_counting(true) and (false)).
+// frames of a synthetic scene gives the same Detection and makes the same number of heap
+// allocations every frame, and that number stays below a bound (kBound below). Counted with the
+// bench's counter (tests/bench/alloc_counter.cpp: malloc family and operator new replaced in
+// this executable only, counting only between set_alloc_counting(true) and (false)).
 #include <cstdint>
 #include <cstdio>
 #include <string>
@@ -31,13 +31,13 @@ objects:
 )";
 
 // Beyond a copy of the output, per frame. Measured on this scene when the test was written:
-// 4320, of which about 2270 inside ceres::Solve (the cylinder's and sphere's Levenberg-Marquardt:
-// Ceres builds its evaluator, linear solver and line search anew on every solve), 1250 in the
-// surface variation's k-d tree queries (core/src/selection), 200 in the box plugin's plane
-// RANSAC (a compared candidate), the rest a few per cluster and per fit. The bound leaves 15%
-// for a change of those libraries and is far below what a per-point or per-hypothesis
-// allocation in a loop costs (the clusters have 2000-4000 points, each RANSAC up to 1000
-// hypotheses): such a regression fails it.
+// 4283, of which about 2270 inside ceres::Solve (the cylinder's and sphere's Levenberg-Marquardt:
+// Ceres builds its evaluator, linear solver and line search anew on every solve), 1380 in the
+// surface variation (core/src/selection: its k-d tree queries), 240 in the box plugin (the plane
+// RANSAC of a compared candidate) and about 400 a few per cluster and per fit (PCL's RANSAC
+// objects, the circle fit's QR). The bound leaves 17% for a change of those libraries and is
+// far below what an allocation per point or per RANSAC hypothesis in a loop costs (clusters of
+// 1300 and 2300 points, up to 1000 hypotheses per RANSAC): such a regression fails it.
 constexpr std::uint64_t kBound = 5000;
 
 // The Detection without its measured times.
