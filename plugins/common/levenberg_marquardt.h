@@ -23,6 +23,29 @@ inline ceres::Solver::Options levenberg_marquardt_options() {
   return options;
 }
 
+// One fit's Ceres problem kept across fits (per thread: make it thread_local), so that a steady
+// stream of fits allocates nothing new: its parameter blocks stay, and replace() swaps in the one
+// residual block of `cost` (owned here, reused) for new data. Solving it is solving a new
+// problem with the same blocks in the same order (Ceres reads the parameters from their arrays).
+template <typename Cost>
+struct ReusedProblem {
+  static ceres::Problem::Options problem_options() {
+    ceres::Problem::Options p;
+    p.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // `cost`, reused
+    return p;
+  }
+  ceres::Problem problem{problem_options()};
+  Cost cost;
+  ceres::ResidualBlockId block = nullptr;
+
+  // The residual block of `cost` (reset by the caller first) over these parameter blocks.
+  template <typename... Blocks>
+  void replace(Blocks*... parameters) {
+    if (block != nullptr) problem.RemoveResidualBlock(block);
+    block = problem.AddResidualBlock(&cost, nullptr, parameters...);
+  }
+};
+
 // A residual r robustified by Huber's loss of scale `delta` (Ceres' HuberLoss: rho(s) = s for
 // s <= delta^2, 2 delta sqrt(s) - delta^2 above) as a pseudo-residual r' with r'^2 = rho(r^2),
 // so a cost function with many residuals in one block minimises the same Huber cost as one

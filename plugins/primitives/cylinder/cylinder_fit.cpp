@@ -220,19 +220,10 @@ double surface_distance(const Cyl& c, const Eigen::Vector3d& p) {
 // Levenberg-Marquardt over (point on axis, unit axis on S^2, bounded radius).
 bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inliers,
             const CylinderOptions& o, Cyl& c) {
-  // The problem is kept per thread across refinements: its parameter blocks (with the axis'
-  // manifold) stay, only the residual block is replaced. Solving it is solving a new problem
-  // with the same blocks in the same order (Ceres reads the parameters from their arrays).
-  struct Lm {
-    static ceres::Problem::Options problem_options() {
-      ceres::Problem::Options p;
-      p.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // `cost`, reused
-      return p;
-    }
-    ceres::Problem problem{problem_options()};
-    cylinder_detail::CylinderResiduals cost;
+  // The problem is kept per thread across refinements (plugin_support::ReusedProblem), with
+  // the axis' manifold.
+  struct Lm : plugin_support::ReusedProblem<cylinder_detail::CylinderResiduals> {
     double point[3] = {0, 0, 0}, axis[3] = {0, 0, 1}, radius = 0.0;
-    ceres::ResidualBlockId block = nullptr;
   };
   thread_local Lm lm;
   double* const point = lm.point;
@@ -242,10 +233,9 @@ bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inl
   axis[0] = c.axis.x(), axis[1] = c.axis.y(), axis[2] = c.axis.z();
   radius = std::clamp(c.radius, o.radius_min, o.radius_max);
   ceres::Problem& problem = lm.problem;
-  if (lm.block != nullptr) problem.RemoveResidualBlock(lm.block);
   // One block of every inlier's Huber-robustified residual (cylinder_residuals.h).
   lm.cost.reset(pts, inliers, o.distance_threshold);
-  lm.block = problem.AddResidualBlock(&lm.cost, nullptr, point, axis, &radius);
+  lm.replace(point, axis, &radius);
   if (!problem.HasManifold(axis)) problem.SetManifold(axis, new ceres::SphereManifold<3>());
   problem.SetParameterLowerBound(&radius, 0, o.radius_min);
   problem.SetParameterUpperBound(&radius, 0, o.radius_max);

@@ -105,19 +105,10 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
   }
   ransac.getModelCoefficients(coeff);
   // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards). The
-  // problem is kept per thread across fits: its parameter blocks stay, only the residual block
-  // is replaced (solving it is solving a new problem with the same blocks in the same order).
-  struct Lm {
-    static ceres::Problem::Options problem_options() {
-      ceres::Problem::Options p;
-      p.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // `cost`, reused
-      return p;
-    }
-    ceres::Problem problem{problem_options()};
-    SphereResiduals cost;
+  // problem is kept per thread across fits (plugin_support::ReusedProblem).
+  struct Lm : plugin_support::ReusedProblem<SphereResiduals> {
     std::vector<int> refined;  // cluster indices of the RANSAC inliers, one residual block
     double c[3] = {0, 0, 0}, r[1] = {0};
-    ceres::ResidualBlockId block = nullptr;
   };
   thread_local Lm lm;
   double* const c = lm.c;
@@ -125,11 +116,10 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
   c[0] = coeff[0] + mean.x(), c[1] = coeff[1] + mean.y(), c[2] = coeff[2] + mean.z();
   r[0] = std::clamp(static_cast<double>(coeff[3]), o.radius_min, o.radius_max);
   ceres::Problem& problem = lm.problem;
-  if (lm.block != nullptr) problem.RemoveResidualBlock(lm.block);
   lm.refined.clear();
   for (const auto k : ransac_inliers) lm.refined.push_back(static_cast<int>(sample[k]));
   lm.cost.reset(points, lm.refined);
-  lm.block = problem.AddResidualBlock(&lm.cost, nullptr, c, r);
+  lm.replace(c, r);
   problem.SetParameterLowerBound(r, 0, o.radius_min);
   problem.SetParameterUpperBound(r, 0, o.radius_max);
   static const ceres::Solver::Options so = plugin_support::levenberg_marquardt_options();
