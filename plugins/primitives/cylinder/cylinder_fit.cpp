@@ -64,8 +64,9 @@ FitScratch& fit_scratch() {
 // - countWithinDistance, where RANSAC spends its time, counts the same points with the same
 //   arithmetic, but visits the points cell by cell (cubes of side `cell`, built once): a cell
 //   whose every point is farther from the cylinder's shell than the distance test allows is
-//   skipped whole, and within a cell the division, square root and arc cosine are skipped
-//   for a point that cannot pass (below). fast_count_matches_pcl() checks the counts.
+//   skipped whole, and within a cell the division, square roots, normalisations and arc
+//   cosine are skipped for a point that cannot pass (below). fast_count_matches_pcl() checks
+//   the counts.
 // - With bound_by_best, a count that can no longer beat the best so far stops early (RANSAC only
 //   asks whether it does); bounded_count_keeps_ransac_decisions() checks that.
 class SeededCylinderModel : public Model {
@@ -107,6 +108,7 @@ class SeededCylinderModel : public Model {
     const double angle_max = w > 0.0 ? threshold / w : INFINITY;
     const double cos_floor =
         angle_max < M_PI / 2 ? std::cos(angle_max) * (1.0 - 1e-6) : -1.0;
+    const double cos_floor_sq = cos_floor > 0.0 ? cos_floor * cos_floor * (1.0 - 1e-4) : -1.0;
     std::size_t count = 0;
     const std::size_t total = by_cell_.size();
     for (const Cell& cell : cells_) {
@@ -127,9 +129,16 @@ class SeededCylinderModel : public Model {
         if (weighted_euclid > threshold) continue;
         const float t = (pt.dot(line_dir) - ptdotdir) * dirdotdir;
         Eigen::Vector4f dir = pt - (line_pt + t * line_dir);
-        dir.normalize();
         const pcl::Normal& m = (*normals_)[index];
         const Eigen::Vector4f n(m.normal[0], m.normal[1], m.normal[2], 0.0f);
+        // The same cosine bound before PCL's three normalisations, on squares:
+        // (n . dir)^2 < cos_floor^2 |n|^2 |dir|^2, less a relative 1e-4 for the float rounding.
+        const float nd = n.dot(dir);
+        if (static_cast<double>(nd) * nd <
+            cos_floor_sq * static_cast<double>(n.squaredNorm()) * dir.squaredNorm()) {
+          continue;
+        }
+        dir.normalize();
         // pcl::getAngle3D's cosine, then its clamp and arc cosine only where needed.
         double c = n.normalized().dot(dir.normalized());
         if (std::abs(c) < cos_floor) continue;
