@@ -108,6 +108,20 @@ TEST(DetectorThreads, SameDetectionForOneTwoAndThreeThreads) {
   }
 }
 
+// A reused detector orders phase B by the fit times of its previous frame (the schedule, never
+// the result): its second and third frames with 2 threads must equal a fresh 1-thread detection.
+TEST(DetectorThreads, ReusedDetectorsScheduleDoesNotChangeTheDetection) {
+  const nlohmann::json expected = comparable(detect(1));
+  PluginRegistry registry;
+  DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
+  config.threads = 2;
+  const Detector detector(config, registry);
+  for (int frame = 0; frame < 3; ++frame) {
+    EXPECT_EQ(comparable(detector.detect(scene_cloud(), "threads_scene")), expected)
+        << "frame " << frame;
+  }
+}
+
 TEST(DetectorThreads, BadInputFailsTheSameWayWithTwoThreads) {
   PointCloud cloud = scene_cloud();
   cloud.points[1234].y() = std::numeric_limits<float>::infinity();

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <mutex>
 #include <utility>
 
 #include "primgrasp/error.h"
@@ -62,6 +63,15 @@ struct Detector::Impl {
     }
     return out;
   }
+
+  // Phase B's schedule only (never its results): per primitive, the highest fit time per
+  // cluster point among the compared fits of the last frame that had any (0: not seen yet), so
+  // that the items expected to take longest start first. A compared fit that fails runs its
+  // whole RANSAC budget and is the slowest item by far (a cylinder on a ball: 39 ms of a
+  // 115 ms frame), so which primitive it is tells more than the cluster's size. Guarded:
+  // detect() is const and may run on several threads.
+  mutable std::mutex cost_mutex;
+  mutable std::vector<double> ms_per_point;
 
   // One fit of selection.method compare's candidates, or the band's only fit: the work item of
   // the detector's phase B (below), independent of every other.
@@ -295,10 +305,24 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   }
 
   // Phases B and C. The compared alternatives (c > 0) first: they are the fits that tend to fail
-  // and so run a RANSAC's whole iteration budget, the longest items; then by cluster size.
+  // and so run a RANSAC's whole iteration budget, the longest items; among them the longest
+  // expected (the last frame's time per point of that primitive times the cluster's points),
+  // then by cluster size.
+  std::vector<double> cost_rate;
+  {
+    const std::lock_guard<std::mutex> lock(im.cost_mutex);
+    cost_rate = im.ms_per_point;
+  }
+  cost_rate.resize(im.primitives.size(), 0.0);
+  auto expected_ms = [&](const std::pair<std::size_t, std::size_t>& item) {
+    const std::size_t prim = static_cast<std::size_t>(cands[item.first][item.second]);
+    return cost_rate[prim] * static_cast<double>(clusters[item.first].points.size());
+  };
   std::stable_sort(order_b.begin(), order_b.end(), [&](const auto& a, const auto& b) {
     const bool alt_a = a.second > 0, alt_b = b.second > 0;
     if (alt_a != alt_b) return alt_a;
+    const double cost_a = expected_ms(a), cost_b = expected_ms(b);
+    if (cost_a != cost_b) return cost_a > cost_b;
     return clusters[a.first].points.size() > clusters[b.first].points.size();
   });
   std::vector<std::atomic<std::size_t>> remaining(n);
@@ -318,6 +342,21 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   });
   for (const std::exception_ptr& e : object_errors) {
     if (e) std::rethrow_exception(e);
+  }
+  // The next frame's schedule: this frame's time per point of each primitive's compared fits.
+  std::vector<double> rate(im.primitives.size(), 0.0);
+  for (const auto& [k, c] : order_b) {
+    if (cands[k].size() < 2) continue;
+    const std::size_t prim = static_cast<std::size_t>(cands[k][c]);
+    const double points = static_cast<double>(std::max<std::size_t>(1, clusters[k].points.size()));
+    rate[prim] = std::max(rate[prim], items[k][c].fit_ms / points);
+  }
+  {
+    const std::lock_guard<std::mutex> lock(im.cost_mutex);
+    im.ms_per_point.resize(rate.size(), 0.0);
+    for (std::size_t p = 0; p < rate.size(); ++p) {
+      if (rate[p] > 0.0) im.ms_per_point[p] = rate[p];
+    }
   }
   // Each object's stage times, summed in object order.
   for (const std::vector<StageTiming>& timings : object_timings) {
