@@ -190,4 +190,43 @@ class PointGrid {
   std::vector<int> order_;
 };
 
+// The shared candidates of the queries that fall in one grid cell: the points of the cells within
+// `reach` of it, in PointGrid::for_each_in_reach's order, one array per axis, with their point
+// indices. squared_distances() then gives every candidate's squared distance to one query with
+// the grid's own float arithmetic (so `d2[j] <= radius^2` is for_each_within's test), in a
+// branch-free pass that vectorises. Reuse one object across cells: it allocates only to grow.
+struct ReachCandidates {
+  std::vector<float> x, y, z, d2;
+  std::vector<int> index;
+
+  void gather(const PointGrid& grid, const Eigen::Vector3i& cell, int reach) {
+    x.clear();
+    y.clear();
+    z.clear();
+    index.clear();
+    grid.for_each_in_reach(cell, reach, [&](int j) {
+      const Eigen::Map<const Eigen::Vector3f> p = grid.point(static_cast<std::size_t>(j));
+      x.push_back(p.x());
+      y.push_back(p.y());
+      z.push_back(p.z());
+      index.push_back(j);
+      return true;
+    });
+    d2.resize(index.size());
+  }
+  std::size_t size() const { return index.size(); }
+
+  void squared_distances(float qx, float qy, float qz) {
+    const std::size_t n = index.size();
+    const float* xs = x.data();
+    const float* ys = y.data();
+    const float* zs = z.data();
+    float* out = d2.data();
+    for (std::size_t j = 0; j < n; ++j) {
+      const float ex = xs[j] - qx, ey = ys[j] - qy, ez = zs[j] - qz;
+      out[j] = ex * ex + ey * ey + ez * ez;
+    }
+  }
+};
+
 }  // namespace primgrasp

@@ -229,9 +229,8 @@ struct FilterScratch {
   PointGrid voxels, nb_voxels;  // the kept points by site voxel / neighbour voxel
   PointGrid grid;               // over the points the surfaces are fitted on
   std::vector<std::pair<std::uint64_t, std::uint32_t>> site_order;  // sites by grid cell
-  std::vector<float> cx, cy, cz;    // one group's candidate neighbours, one array per axis
+  ReachCandidates cand;             // one group's candidate neighbours
   std::vector<double> cand_mass;    // and their masses
-  std::vector<float> cand_d2;       // their squared distances to one site
   Neighbourhood neighbours;
   std::vector<LocalSurface> surfaces;  // per site
   std::vector<char> surface_ok;
@@ -289,34 +288,23 @@ void fit_all(FilterScratch& s, const float* site_xyz, std::size_t num_sites,
     while (last < num_sites && s.site_order[last].first == s.site_order[first].first) ++last;
     const Eigen::Vector3i cc =
         g.coords(Eigen::Map<const Eigen::Vector3f>(site_xyz + 3 * s.site_order[first].second));
-    s.cx.clear();
-    s.cy.clear();
-    s.cz.clear();
-    s.cand_mass.clear();
-    g.for_each_in_reach(cc, reach, [&](int j) {
-      const float* p = support_xyz + 3 * static_cast<std::size_t>(j);
-      s.cx.push_back(p[0]);
-      s.cy.push_back(p[1]);
-      s.cz.push_back(p[2]);
-      s.cand_mass.push_back(mass != nullptr ? mass[j] : 1.0);
-      return true;
-    });
-    const std::size_t nc = s.cand_mass.size();
+    s.cand.gather(g, cc, reach);
+    const std::size_t nc = s.cand.size();
+    s.cand_mass.resize(nc);
+    for (std::size_t j = 0; j < nc; ++j) {
+      s.cand_mass[j] = mass != nullptr ? mass[s.cand.index[j]] : 1.0;
+    }
     nb.reserve(nc);
-    s.cand_d2.resize(nc);
-    const float* cx = s.cx.data();
-    const float* cy = s.cy.data();
-    const float* cz = s.cz.data();
-    float* d2 = s.cand_d2.data();
+    const float* cx = s.cand.x.data();
+    const float* cy = s.cand.y.data();
+    const float* cz = s.cand.z.data();
+    const float* d2 = s.cand.d2.data();
     for (std::size_t o = first; o < last; ++o) {
       const std::size_t i = s.site_order[o].second;
       const float qx = site_xyz[3 * i], qy = site_xyz[3 * i + 1], qz = site_xyz[3 * i + 2];
-      // The radius test's float arithmetic, branch-free so that it vectorises; then the
-      // neighbours in candidate order.
-      for (std::size_t j = 0; j < nc; ++j) {
-        const float ex = cx[j] - qx, ey = cy[j] - qy, ez = cz[j] - qz;
-        d2[j] = ex * ex + ey * ey + ez * ez;
-      }
+      // The radius test's float arithmetic over every candidate, then the neighbours in
+      // candidate order.
+      s.cand.squared_distances(qx, qy, qz);
       std::size_t k = 0;
       double sm = 0, sx = 0, sy = 0, sz = 0, sxx = 0, sxy = 0, sxz = 0, syy = 0, syz = 0, szz = 0;
       for (std::size_t j = 0; j < nc; ++j) {

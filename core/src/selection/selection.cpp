@@ -294,35 +294,20 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     grid.build(xyz.data(), static_cast<std::size_t>(n), 3, 0.5 * radius);
     const int reach = grid.reach(radius);
     const float r2 = static_cast<float>(radius * radius);
-    std::vector<float> cx, cy, cz, d2c;   // candidates, and their squared distances to a query
-    std::vector<Eigen::Vector3d> cand_d;  // the same points in double
+    ReachCandidates cand;
+    std::vector<Eigen::Vector3d> cand_d;  // the candidates in double
     for (std::uint32_t c = 0; c < grid.num_cells(); ++c) {
-      cx.clear();
-      cy.clear();
-      cz.clear();
-      cand_d.clear();
-      grid.for_each_in_reach(grid.cell_coords(c), reach, [&](int j) {
-        const float* p = xyz.data() + 3 * static_cast<std::size_t>(j);
-        cx.push_back(p[0]);
-        cy.push_back(p[1]);
-        cz.push_back(p[2]);
-        cand_d.push_back(points[j]);
-        return true;
-      });
-      const std::size_t nc = cand_d.size();
-      d2c.resize(nc);
+      cand.gather(grid, grid.cell_coords(c), reach);
+      const std::size_t nc = cand.size();
+      cand_d.resize(nc);
+      for (std::size_t j = 0; j < nc; ++j) cand_d[j] = points[cand.index[j]];
       reserve_local(nc);
       for (const int* it = grid.cell_begin(c); it != grid.cell_end(c); ++it) {
         const int i = *it;
-        const float qx = xyz[3 * i], qy = xyz[3 * i + 1], qz = xyz[3 * i + 2];
-        // Branch-free, so it vectorises; the same float arithmetic as the grid's own test.
-        for (std::size_t j = 0; j < nc; ++j) {
-          const float ex = cx[j] - qx, ey = cy[j] - qy, ez = cz[j] - qz;
-          d2c[j] = ex * ex + ey * ey + ez * ez;
-        }
+        cand.squared_distances(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
         found = 0;
         for (std::size_t j = 0; j < nc; ++j) {
-          if (d2c[j] <= r2) add_local(cand_d[j] - points[i]);
+          if (cand.d2[j] <= r2) add_local(cand_d[j] - points[i]);
         }
         if (found < k) nearest(i);
         variation(i);
