@@ -217,6 +217,8 @@ TEST_F(Config, OutOfRange) {
             "`support_plane.distance_threshold`: expected a number > 0, got -0.01, at deploy.yaml:2");
   EXPECT_EQ(error_of("selection: {edge_quantile: 1.5}\n"),
             "`selection.edge_quantile`: expected a number >= 0 and <= 1, got 1.5, at deploy.yaml:1");
+  EXPECT_EQ(error_of("selection:\n  queries: -1\n"),
+            "`selection.queries`: expected an integer >= 0, got -1, at deploy.yaml:2");
 }
 
 TEST_F(Config, UnknownCoreKey) {

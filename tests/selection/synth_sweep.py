@@ -8,12 +8,15 @@ count of wrong classes per method. Objects: spheres, closed cylinders upright / 
 mugs with a handle, boxes at yaw 0-90, several sizes, positions and noise seeds -- not the
 objects asserted in tests/selection.
 
-usage: synth_sweep.py BUILD_DIR [WORK_DIR] [extra|containers]
+usage: synth_sweep.py BUILD_DIR [WORK_DIR] [extra|containers] [CONFIG_YAML]
   extra: instead, short wide closed cylinders (tins, closed "bowls") and more spheres
   containers: instead, open and tapered containers as real mugs, cups, bowls and tins are
     (issue 3): open cups and mugs with the inside visible, tapered open cups and bowls and
     tapered closed tubs (triangle meshes written to WORK_DIR), wide tins with a short wall,
     tape rolls (tubes) lying flat and on their edge
+  CONFIG_YAML: YAML lines added to both methods' configs (a development choice of another
+    key, e.g. the point budgets); the radius error of each right sphere or cylinder fit and the
+    mean and largest of them are printed as well
 """
 import itertools, json, math, os, random, subprocess, sys
 
@@ -121,17 +124,21 @@ def container_objects():
 which = sys.argv[3] if len(sys.argv) > 3 else ""
 objects = {"extra": extra_objects, "containers": container_objects}.get(which, base_objects)()
 
+extra_yaml = open(sys.argv[4]).read() if len(sys.argv) > 4 else ""
+
 def config(method):
     path = os.path.join(work, method + ".yaml")
     with open(path, "w") as f:
-        f.write("selection: {method: %s}\n" % method)
+        f.write("selection:\n  method: %s\n" % method)
+        f.write(extra_yaml)
     return path
 
 methods = ("paper", "compare")
 wrong = {m: 0 for m in methods}
 gaps = []  # compare: the right primitive's explained minus the best wrong one's (fitted ones)
-print("| object | Delta | band | paper | compare | explained |")
-print("|---|---|---|---|---|---|")
+radius_errors = []  # compare: |fitted - true| radius of the right sphere and cylinder fits, m
+print("| object | Delta | band | paper | compare | explained | radius error mm |")
+print("|---|---|---|---|---|---|---|")
 for k, (truth, obj) in enumerate(objects):
     obj = dict(obj)
     obj["position"] = [round(rng.uniform(-0.12, 0.12), 3), round(rng.uniform(-0.08, 0.08), 3)]
@@ -160,11 +167,20 @@ for k, (truth, obj) in enumerate(objects):
                               for k, v in obj.items() if k not in ("type", "position", "class")})
     mark = lambda m: row[m][0] if row[m][0] == truth else "**%s**" % row[m][0]
     delta = o.get("delta")
-    print("| %s | %.3f | %s | %s | %s | %s |" % (desc, float("nan") if delta is None else delta,
-          o.get("band", "-"), mark("paper"), mark("compare"), expl))
+    err = ""
+    if row["compare"][0] == truth and truth in ("sphere", "cylinder") and "radius" in obj:
+        fitted = o["primitive"]["params"]["radius"][0]
+        radius_errors.append(abs(fitted - obj["radius"]))
+        err = "%.2f" % (1000 * radius_errors[-1])
+    print("| %s | %.3f | %s | %s | %s | %s | %s |" % (desc, float("nan") if delta is None else delta,
+          o.get("band", "-"), mark("paper"), mark("compare"), expl, err))
 print()
 for m in methods:
     print("wrong class, method %s: %d of %d" % (m, wrong[m], len(objects)))
+if radius_errors:
+    print("compare, radius error of the right sphere and cylinder fits: mean %.2f mm, max %.2f mm"
+          " (%d fits)" % (1000 * sum(radius_errors) / len(radius_errors),
+                          1000 * max(radius_errors), len(radius_errors)))
 if gaps:
     gaps.sort()
     print("compare, right minus best wrong explained: min %.3f, median %.3f" %

@@ -64,11 +64,13 @@ TEST(SurfaceVariation, NoiseFreePlaneHasZeroSigmaAndDeltaOne) {
                                             {0.10, 0.10, 0.0}, so);
   const auto sv = surface_variation(plane.points, SelectionOptions{});
   ASSERT_TRUE(sv.status.ok()) << sv.status.message;
-  ASSERT_EQ(sv.sigma.size(), static_cast<std::size_t>(sv.reduced));
+  ASSERT_GT(sv.reduced, SelectionOptions{}.queries);  // so that only some points are queried
+  ASSERT_EQ(sv.query.size(), static_cast<std::size_t>(SelectionOptions{}.queries));
+  ASSERT_EQ(sv.sigma.size(), sv.query.size());
   for (double s : sv.sigma) EXPECT_LT(s, 1e-6);  // coplanar up to float rounding of the voxels
   EXPECT_DOUBLE_EQ(sv.delta, 1.0);
-  // Footnote 4: the upper quartile is left out of M.
-  EXPECT_EQ(sv.counted, static_cast<int>(std::ceil(0.75 * sv.reduced)));
+  // Footnote 4: the upper quartile of the query points is left out of M.
+  EXPECT_EQ(sv.counted, static_cast<int>(std::ceil(0.75 * sv.query.size())));
   EXPECT_EQ(sv.flat, sv.counted);
 }
 
@@ -276,7 +278,8 @@ TEST(ScaledSelection, WorkIsBoundedByMaxPoints) {
     const auto sv = surface_variation(pts, o);
     ASSERT_TRUE(sv.status.ok()) << cap;
     EXPECT_LE(sv.reduced, cap);
-    EXPECT_EQ(sv.sigma.size(), static_cast<std::size_t>(sv.reduced));
+    EXPECT_EQ(sv.query.size(), static_cast<std::size_t>(std::min(sv.reduced, o.queries)));
+    EXPECT_EQ(sv.sigma.size(), sv.query.size());
     // Each leaf step aims at the cap (count ~ 1/leaf^2 on a surface): well above a quarter of it.
     EXPECT_GT(sv.reduced, cap / 4) << cap;
     EXPECT_LE(sv.neighbors, sv.reduced);
@@ -299,7 +302,8 @@ TEST(SurfaceVariation, SigmaIsThatOfARadiusSearchPerPoint) {
                                         {0.06, 0.05, 0.06}, so);
   c.points.insert(c.points.end(), b.points.begin(), b.points.end());  // two scales, an edge
   SelectionOptions o;
-  o.max_points = 1000000;  // no reduction: the points are the queries
+  o.max_points = 1000000;  // no reduction
+  o.queries = 0;           // and every point is a query point
   ASSERT_LT(c.points.size(), 20000u);
   for (double factor : {1.25, 0.3}) {  // 0.3: some points have fewer than N in the radius
     o.radius_factor = factor;
@@ -338,6 +342,66 @@ TEST(SurfaceVariation, SigmaIsThatOfARadiusSearchPerPoint) {
     }
     EXPECT_LT(worst, 1e-9) << "radius_factor " << factor;
     if (factor < 1.0) EXPECT_GT(short_radius, 0);  // the k-nearest path is exercised too
+  }
+}
+
+// selection.queries: at most that many query points, ascending, evenly spread (consecutive
+// ones at most ceil(n / queries) apart, the first at 0); all of them when n <= queries or 0.
+TEST(SurfaceVariation, QueryPointsAreEvenlySpread) {
+  for (int n : {1, 7, 999, 1000, 1001, 1999, 2000, 4321}) {
+    for (int q : {0, 1, 3, 500, 1000}) {
+      const std::vector<int> idx = internal::query_points(n, q);
+      const int expected = (q == 0 || n <= q) ? n : q;
+      ASSERT_EQ(idx.size(), static_cast<std::size_t>(expected)) << n << " " << q;
+      EXPECT_EQ(idx.front(), 0);
+      const int bound = expected == n ? 1 : (n + q - 1) / q;
+      for (std::size_t j = 1; j < idx.size(); ++j) {
+        EXPECT_GT(idx[j], idx[j - 1]);
+        EXPECT_LE(idx[j] - idx[j - 1], bound) << n << " " << q;
+      }
+      EXPECT_LT(idx.back(), n);
+      EXPECT_LE(n - 1 - idx.back(), bound - 1) << n << " " << q;
+    }
+  }
+}
+
+// A query point's sigma is its sigma with every point queried, bit for bit (the neighbours are
+// all the reduced points either way), and Delta is Eq. (5) over the query points' sigmas.
+TEST(SurfaceVariation, QuerySigmasAreThoseOfEveryPoint) {
+  SampleOptions so;
+  so.noise = 0.001;
+  Cluster c = testing::sample_cylinder({0, 0, 0.06}, {0.3, 0.1, 1.0}, 0.035, 0.12, so);
+  const Cluster b = testing::sample_box({0.09, 0.02, 0.03}, testing::yaw_rotation(0.4),
+                                        {0.06, 0.05, 0.06}, so);
+  c.points.insert(c.points.end(), b.points.begin(), b.points.end());
+  for (double factor : {1.25, 0.0}) {  // 0: the paper's N nearest
+    SelectionOptions all;
+    all.radius_factor = factor;
+    all.queries = 0;
+    const auto ref = surface_variation(c.points, all);
+    ASSERT_TRUE(ref.status.ok()) << ref.status.message;
+    ASSERT_EQ(ref.sigma.size(), static_cast<std::size_t>(ref.reduced));
+    for (int q : {1500, 700, 100}) {
+      SelectionOptions o = all;
+      o.queries = q;
+      const auto sv = surface_variation(c.points, o);
+      ASSERT_TRUE(sv.status.ok()) << sv.status.message;
+      ASSERT_EQ(sv.reduced, ref.reduced);
+      ASSERT_EQ(sv.query, internal::query_points(sv.reduced, q));
+      ASSERT_EQ(sv.sigma.size(), static_cast<std::size_t>(q));
+      for (std::size_t j = 0; j < sv.query.size(); ++j) {
+        ASSERT_EQ(sv.sigma[j], ref.sigma[static_cast<std::size_t>(sv.query[j])]) << q << " " << j;
+      }
+      // Eq. (5) over the query points, written out: the M = ceil(0.75 q) lowest sigmas counted.
+      std::vector<double> s = sv.sigma;
+      std::sort(s.begin(), s.end());
+      const int m = static_cast<int>(std::ceil(0.75 * q));
+      const int flat = static_cast<int>(
+          std::count_if(s.begin(), s.begin() + m, [&](double v) { return v <= o.flat_threshold; }));
+      EXPECT_EQ(sv.counted, m);
+      EXPECT_EQ(sv.flat, flat);
+      EXPECT_DOUBLE_EQ(sv.delta, static_cast<double>(flat) / m);
+    }
   }
 }
 

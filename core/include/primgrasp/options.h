@@ -80,6 +80,10 @@ struct SelectionOptions {
   // it scales with the object (docs/primitives.md, chosen on synthetic objects); 0: N = neighbors.
   double radius_factor = 1.25;
   int max_points = 2000;          // larger clusters are voxel-reduced to at most this many
+  // Sigma (Eq. 4) is computed at most at this many points of the reduced cluster, evenly spread
+  // over it, each with all its neighbours among the reduced points; Delta (Eq. 5) is counted
+  // over them (docs/primitives.md, "Query points"); 0: at every reduced point.
+  int queries = 1000;
   // kPaper: the primitive whose Table I band contains Delta. kCompare (docs/primitives.md): the
   // band's primitive and those of the adjacent bands are fitted; the one whose solid explains
   // the most points (within fit_tolerance of its surface) wins if it beats the band's choice by

@@ -148,6 +148,7 @@ void apply_core(const json& j, DeploymentConfig& c) {
   c.selection.min_points = se["min_points"].get<int>();
   c.selection.radius_factor = se["radius_factor"].get<double>();
   c.selection.max_points = se["max_points"].get<int>();
+  c.selection.queries = se["queries"].get<int>();
   c.selection.method = se["method"].get<std::string>() == "paper"
                            ? SelectionOptions::Method::kPaper
                            : SelectionOptions::Method::kCompare;

@@ -37,6 +37,9 @@ Status options_status(const SelectionOptions& o) {
     return bad("selection.max_points: expected an integer >= 3, got " +
                std::to_string(o.max_points));
   }
+  if (o.queries < 0) {
+    return bad("selection.queries: expected an integer >= 0, got " + std::to_string(o.queries));
+  }
   return Status::Ok();
 }
 
@@ -150,6 +153,21 @@ std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& p
   return reduced;
 }
 
+std::vector<int> query_points(int n, int queries) {
+  std::vector<int> q;
+  if (n <= 0) return q;
+  if (queries <= 0 || n <= queries) {
+    q.resize(static_cast<std::size_t>(n));
+    for (int i = 0; i < n; ++i) q[static_cast<std::size_t>(i)] = i;
+    return q;
+  }
+  q.resize(static_cast<std::size_t>(queries));
+  for (int j = 0; j < queries; ++j) {
+    q[static_cast<std::size_t>(j)] = static_cast<int>(static_cast<long long>(j) * n / queries);
+  }
+  return q;
+}
+
 SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
                                    const SelectionOptions& options) {
   SurfaceVariation out;
@@ -196,6 +214,11 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
   }
   out.reduced = n;
   out.radius = radius;
+  out.query = query_points(n, options.queries);
+  const int nq = static_cast<int>(out.query.size());
+  // Per reduced point: its slot in out.sigma, or -1 when it is not a query point.
+  std::vector<int> slot(static_cast<std::size_t>(n), -1);
+  for (int j = 0; j < nq; ++j) slot[static_cast<std::size_t>(out.query[j])] = j;
   long total_found = 0;
 
   // The neighbours within the radius from a uniform grid (exactly the answers of a k-d tree's
@@ -229,7 +252,7 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     ld2[found] = q.x() * q.x() + q.y() * q.y() + q.z() * q.z();
     ++found;
   };
-  out.sigma.assign(n, 0.0);
+  out.sigma.assign(static_cast<std::size_t>(nq), 0.0);
   // The N nearest (the query itself included, at distance 0) into the local arrays.
   auto nearest = [&](int i) {
     if (!cloud) {
@@ -281,7 +304,9 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
             .eigenvalues()
             .cwiseMax(0.0);
     const double sum = l.sum();
-    out.sigma[i] = sum > 0.0 ? l[0] / sum : 0.0;  // coincident neighbours: no variation
+    // Coincident neighbours: no variation.
+    out.sigma[static_cast<std::size_t>(slot[static_cast<std::size_t>(i)])] =
+        sum > 0.0 ? l[0] / sum : 0.0;
   };
 
   if (radius > 0.0) {
@@ -289,7 +314,8 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     // of the radius (3^3 larger ones) on a surface. The queries of one cell share their
     // candidates (the points of the cells within reach), gathered once into contiguous arrays
     // and then tested per query with the grid's own float test, in its order: the neighbour
-    // sets and sums are those of one radius search per point.
+    // sets and sums are those of one radius search per point. Cells without a query point are
+    // skipped (their points are still candidates of the others).
     PointGrid grid;
     grid.build(xyz.data(), static_cast<std::size_t>(n), 3, 0.5 * radius);
     const int reach = grid.reach(radius);
@@ -297,6 +323,10 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     ReachCandidates cand;
     std::vector<Eigen::Vector3d> cand_d;  // the candidates in double
     for (std::uint32_t c = 0; c < grid.num_cells(); ++c) {
+      if (std::none_of(grid.cell_begin(c), grid.cell_end(c),
+                       [&](int i) { return slot[static_cast<std::size_t>(i)] >= 0; })) {
+        continue;
+      }
       cand.gather(grid, grid.cell_coords(c), reach);
       const std::size_t nc = cand.size();
       cand_d.resize(nc);
@@ -304,6 +334,7 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
       reserve_local(nc);
       for (const int* it = grid.cell_begin(c); it != grid.cell_end(c); ++it) {
         const int i = *it;
+        if (slot[static_cast<std::size_t>(i)] < 0) continue;
         cand.squared_distances(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]);
         found = 0;
         for (std::size_t j = 0; j < nc; ++j) {
@@ -314,17 +345,17 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
       }
     }
   } else {
-    for (int i = 0; i < n; ++i) {
+    for (const int i : out.query) {
       nearest(i);
       variation(i);
     }
   }
 
-  out.neighbors = static_cast<int>(total_found / n);
+  out.neighbors = static_cast<int>(total_found / nq);
   // Eq. (5) with footnote 4: the points in the upper (1 - edge_quantile) of the sigma
   // distribution are edges and not counted. Counting the M lowest sigmas is tie-safe.
   const int counted =
-      std::clamp(static_cast<int>(std::ceil(options.edge_quantile * n - 1e-9)), 1, n);
+      std::clamp(static_cast<int>(std::ceil(options.edge_quantile * nq - 1e-9)), 1, nq);
   const int below = static_cast<int>(std::count_if(
       out.sigma.begin(), out.sigma.end(), [&](double s) { return s <= options.flat_threshold; }));
   out.counted = counted;

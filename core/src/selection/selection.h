@@ -15,22 +15,27 @@ namespace primgrasp::internal {
 
 struct SurfaceVariation {
   Status status;               // not ok: too few points (< options.min_points) etc.
-  std::vector<double> sigma;   // Eq. (4) per point of the reduced cluster
-  int reduced = 0;             // points the sigmas are computed on (<= options.max_points)
-  int neighbors = 0;           // mean N used for Eq. (1)-(2)
+  int reduced = 0;             // points of the reduced cluster (<= options.max_points)
+  // The query points: indices into the reduced cluster, ascending (all of them when it has no
+  // more than options.queries points, or queries is 0), and Eq. (4) at each.
+  std::vector<int> query;
+  std::vector<double> sigma;   // sigma[j]: at reduced point query[j]
+  int neighbors = 0;           // mean N used for Eq. (1)-(2), over the query points
   double radius = 0.0;         // m, the neighbourhood radius; 0: N = options.neighbors nearest
   double delta = kNaN;         // Eq. (5) over the points below the edge quantile (footnote 4)
-  int flat = 0;                // M*: sigma <= flat_threshold among the counted points
-  int counted = 0;             // M: points counted (upper quartile of sigma left out)
+  int flat = 0;                // M*: sigma <= flat_threshold among the counted query points
+  int counted = 0;             // M: query points counted (upper quartile of sigma left out)
 };
 
 // The cluster is first voxel-reduced to at most options.max_points points (PCL VoxelGrid, leaf
-// grown until it fits; unchanged when already small enough). Per point of the reduced cluster:
-// its N neighbours (the point itself included) -- those within radius_factor times the cluster's
-// middle principal standard deviation, or the options.neighbors nearest when fewer or when
-// radius_factor is 0 -- their centroid (Eq. 1), the Gaussian-weighted covariance (Eq. 2), its
-// eigenvalues (Eq. 3) and sigma = l0 / (l0 + l1 + l2) (Eq. 4). Then Delta (Eq. 5) over the
-// points whose sigma is not above the edge_quantile quantile. Never throws; a non-ok status
+// grown until it fits; unchanged when already small enough). Query points: at most
+// options.queries of the reduced points, evenly spread in their order (query_points). Per query
+// point: its N neighbours among all the reduced points (the point itself included) -- those
+// within radius_factor times the cluster's middle principal standard deviation, or the
+// options.neighbors nearest when fewer or when radius_factor is 0 -- their centroid (Eq. 1), the
+// Gaussian-weighted covariance (Eq. 2), its eigenvalues (Eq. 3) and sigma = l0 / (l0 + l1 + l2)
+// (Eq. 4). Then Delta (Eq. 5) over the query points whose sigma is not above the edge_quantile
+// quantile. A query point's sigma does not depend on `queries`. Never throws; a non-ok status
 // leaves delta NaN.
 SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& points,
                                    const SelectionOptions& options);
@@ -44,6 +49,11 @@ std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf);
 // deterministic, the input unchanged when it has no more than max_points points.
 std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
                                            int max_points);
+
+// The query points of `n` reduced points: every one when queries is 0 or n <= queries, else
+// the `queries` indices floor(j n / queries), j = 0 .. queries - 1 (ascending, evenly spread
+// in the reduced cluster's voxel order).
+std::vector<int> query_points(int n, int queries);
 
 // exp(-t) for t in [0, 1], the Gaussian weights of Eq. (2) (their argument d^2 / h^2 never
 // exceeds 1): exp(-t / 8) by its Taylor polynomial to degree 6 (< 5e-11 relative for
