@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "primgrasp/euclidean_components.h"
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::internal {
 
@@ -39,6 +40,15 @@ void workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_
   }
 }
 
+namespace {
+// Kept per thread across frames.
+struct ClusteringScratch {
+  std::vector<float> xyz;
+  std::vector<int> sizes;
+  EuclideanComponents components;
+};
+}  // namespace
+
 std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
                                                  const std::vector<int>& candidates,
                                                  const ClusteringOptions& options) {
@@ -46,9 +56,10 @@ std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
   if (candidates.empty()) return clusters;
   // Same components as pcl::EuclideanClusterExtraction (primgrasp/euclidean_components.h),
   // without one kd-tree radius search per point.
-  thread_local std::vector<float> xyz;
-  thread_local std::vector<int> sizes;
-  thread_local EuclideanComponents components;
+  ClusteringScratch& s = thread_scratch<ClusteringScratch>();
+  std::vector<float>& xyz = s.xyz;
+  std::vector<int>& sizes = s.sizes;
+  EuclideanComponents& components = s.components;
   const std::size_t n = candidates.size();
   xyz.resize(3 * n);
   for (std::size_t k = 0; k < n; ++k) {

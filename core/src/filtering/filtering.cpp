@@ -8,6 +8,7 @@
 #include <Eigen/Eigenvalues>
 
 #include "primgrasp/point_grid.h"
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::internal {
 namespace {
@@ -348,8 +349,7 @@ FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
                                const SmoothingOptions& smoothing,
                                const Eigen::Vector3d& viewpoint) {
   FilteredCluster out;
-  thread_local FilterScratch scratch;
-  FilterScratch& s = scratch;  // one TLS lookup, not one per access
+  FilterScratch& s = thread_scratch<FilterScratch>();
   const std::size_t n = points.size();
   s.xyz.resize(3 * n);
   for (std::size_t i = 0; i < n; ++i) {

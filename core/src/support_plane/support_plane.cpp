@@ -7,6 +7,8 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "primgrasp/thread_scratch.h"
+
 namespace primgrasp::internal {
 namespace {
 
@@ -113,8 +115,7 @@ bool fit_plane(const Moments& m, Eigen::Vector3d& n, double& d) {
 SupportPlaneResult find_support_plane(const PointCloud& cloud,
                                       const SupportPlaneOptions& options) {
   SupportPlaneResult r;
-  thread_local PlaneScratch scratch;
-  PlaneScratch& s = scratch;  // one TLS lookup, not one per access
+  PlaneScratch& s = thread_scratch<PlaneScratch>();
   s.finite.clear();
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (cloud.points[i].allFinite()) s.finite.push_back(static_cast<int>(i));

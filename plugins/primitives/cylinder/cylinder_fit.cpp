@@ -25,6 +25,7 @@
 
 #include "cylinder.h"
 #include "primgrasp/point_grid.h"
+#include "primgrasp/thread_scratch.h"
 #include "cylinder_residuals.h"
 #include "model_params.h"
 #include "protrusion.h"
@@ -53,10 +54,7 @@ struct FitScratch {
   std::vector<double> res, sorted, lhs;       // residuals, their sorted copy, the LS matrix
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
 };
-FitScratch& fit_scratch() {
-  thread_local FitScratch s;
-  return s;
-}
+FitScratch& fit_scratch() { return thread_scratch<FitScratch>(); }
 
 // PCL's cylinder model with three changes that leave every RANSAC decision as it was:
 // - PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
@@ -234,7 +232,7 @@ bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inl
   struct Lm : plugin_support::ReusedProblem<cylinder_detail::CylinderResiduals> {
     double point[3] = {0, 0, 0}, axis[3] = {0, 0, 1}, radius = 0.0;
   };
-  thread_local Lm lm;
+  Lm& lm = thread_scratch<Lm>();
   double* const point = lm.point;
   double* const axis = lm.axis;
   double& radius = lm.radius;

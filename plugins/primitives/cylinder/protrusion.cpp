@@ -4,6 +4,7 @@
 #include <algorithm>
 
 #include "primgrasp/euclidean_components.h"
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::cylinder_detail {
 namespace {
@@ -22,8 +23,7 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
                            const Eigen::Vector3d& axis, double radius, double t_min,
                            double t_max, const CylinderOptions::Protrusion& options) {
   Protrusion out;
-  thread_local ProtrusionScratch scratch;
-  ProtrusionScratch& s = scratch;
+  ProtrusionScratch& s = thread_scratch<ProtrusionScratch>();
   std::vector<int>& candidates = s.candidates;
   candidates.clear();
   for (std::size_t i = 0; i < points.size(); ++i) {

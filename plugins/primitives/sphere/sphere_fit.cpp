@@ -15,6 +15,7 @@
 
 #include "common/levenberg_marquardt.h"
 #include "common/point_budget.h"
+#include "primgrasp/thread_scratch.h"
 #include "sphere_residuals.h"
 
 namespace primgrasp::sphere_detail {
@@ -110,7 +111,7 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
     std::vector<int> refined;  // cluster indices of the RANSAC inliers, one residual block
     double c[3] = {0, 0, 0}, r[1] = {0};
   };
-  thread_local Lm lm;
+  Lm& lm = thread_scratch<Lm>();
   double* const c = lm.c;
   double* const r = lm.r;
   c[0] = coeff[0] + mean.x(), c[1] = coeff[1] + mean.y(), c[2] = coeff[2] + mean.z();
