@@ -11,3 +11,9 @@ primgrasp_add_test(test_detector_steady_allocations
   LIBS primgrasp_core nlohmann_json::nlohmann_json Eigen3::Eigen LABELS detector)
 add_dependencies(test_detector_steady_allocations pg_primitive_sphere pg_primitive_cylinder
   pg_primitive_box pg_robot_parallel_gripper)
+
+# The detector's scheduler on its own (internal header).
+primgrasp_add_test(test_task_queue SOURCES test_task_queue.cpp LABELS detector unit)
+target_include_directories(test_task_queue PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+find_package(Threads REQUIRED)
+target_link_libraries(test_task_queue PRIVATE Threads::Threads)

@@ -12,7 +12,7 @@
 #include "primgrasp/primitive.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
-#include "segmentation/parallel.h"
+#include "detector/task_queue.h"
 #include "segmentation/segmentation.h"
 #include "selection/selection.h"
 
@@ -201,15 +201,19 @@ Detector& Detector::operator=(Detector&&) noexcept = default;
 
 const DeploymentConfig& Detector::config() const { return impl_->config; }
 
-// Three phases, each a parallel_for over small items on config.threads threads (default 1: in
-// order on this thread), every item writing its own slot, the results reduced in a fixed order,
-// so the Detection does not depend on the thread count or the schedule (docs/architecture.md):
-//  A. per raw cluster, largest first: outlier removal, MLS and the surface variation (Eq. 1-5);
-//  B. per (object, candidate primitive): its fit and compare score; the thread that finishes an
-//     object's last fit goes on with C for that object;
-//  C. per object: the decision, completion and grasps.
-// The serial part is segment_prefix (validation .. clustering) and the bookkeeping between A
-// and B (ids by size, bands, candidates).
+// The work items of one frame, each on one thread, every item writing its own slot, the results
+// reduced in a fixed order, so the Detection does not depend on the thread count or the schedule
+// (docs/architecture.md, Threads). After the serial segment_prefix (validation .. clustering):
+//  A1. per raw cluster: outlier removal and MLS. The last A1 to finish gives the objects their
+//      ids (by filtered size, which needs every cluster's MLS) and their seeds;
+//  A2. per raw cluster, after its A1: the surface variation and Delta (Eq. 1-5);
+//  B.  per (object, candidate primitive), once the object has its id and Delta: its band and
+//      candidates are set, then each candidate's fit and compare score is an item;
+//  C.  per object, by the thread that finishes its last B item: the decision, completion and
+//      grasps.
+// The items are taken by priority (TaskQueue): A1 then A2 (most points first), then B (the
+// compared alternatives first, the longest expected first), so B starts as soon as an object
+// is ready instead of after every cluster's surface variation.
 Detection Detector::detect(const PointCloud& cloud, const std::string& source_path) const {
   const auto t_start = Clock::now();
   const Impl& im = *impl_;
@@ -223,56 +227,52 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
 
   internal::ScenePrefix prefix = internal::segment_prefix(cloud, im.config);
   const std::size_t num_raw = prefix.raw.size();
+  const bool select = !im.primitives.empty();
 
-  // Phase A. Items by raw point count, largest first (their cost grows with it), so that the
-  // last item to finish is a small one.
-  std::vector<std::size_t> order_a(num_raw);
-  for (std::size_t k = 0; k < num_raw; ++k) order_a[k] = k;
-  std::stable_sort(order_a.begin(), order_a.end(), [&](std::size_t a, std::size_t b) {
-    return prefix.raw[a].size() > prefix.raw[b].size();
-  });
+  // Per raw cluster r (A1, A2).
   std::vector<Cluster> filtered(num_raw);
   std::vector<internal::SurfaceVariation> variation(num_raw);
   std::vector<double> ms_outliers(num_raw, 0.0), ms_smoothing(num_raw, 0.0),
       ms_selection(num_raw, 0.0);
   std::vector<std::exception_ptr> errors(num_raw);
-  const bool select = !im.primitives.empty();
-  internal::parallel_for(num_raw, threads, [&](std::size_t i) {
-    const std::size_t k = order_a[i];
-    try {
-      filtered[k] = internal::filter_raw_cluster(cloud, prefix, k, im.config, ms_outliers[k],
-                                                 ms_smoothing[k]);
-      if (select && !filtered[k].points.empty()) {
-        const auto t0 = Clock::now();
-        variation[k] = internal::surface_variation(filtered[k].points, im.config.selection);
-        ms_selection[k] = ms_since(t0);
-      }
-    } catch (...) {
-      errors[k] = std::current_exception();
-    }
-  });
-  for (const std::exception_ptr& e : errors) {
-    if (e) std::rethrow_exception(e);  // the one the serial order meets first
-  }
-  const std::vector<std::size_t> order = internal::cluster_order(filtered);
-  internal::SceneSegmentation scene = internal::finish_segmentation(
-      std::move(prefix), std::move(filtered), order, ms_outliers, ms_smoothing);
-  detection.camera_to_base = scene.camera_to_base;
-  detection.frame_source = scene.frame_source;
-  detection.support_plane = std::move(scene.support_plane);
-  detection.timing_ms = std::move(scene.timings);
+  std::atomic<bool> failed_a{false};
+  // Per raw cluster: 2 until its Delta and every object id are known; the one who brings it to
+  // 0 readies its object.
+  std::vector<std::atomic<int>> pending(num_raw);
+  for (auto& p : pending) p = 2;
+  std::atomic<std::size_t> a1_left{num_raw};
+  // Per object k (known when every A1 is done): its raw cluster, and raw -> object.
+  std::vector<std::size_t> order;
+  std::vector<std::size_t> object_of(num_raw, 0);
+  std::vector<std::vector<StageTiming>> object_timings;
+  std::vector<std::vector<int>> cands;
+  std::vector<FitContext> contexts;
+  std::vector<std::vector<Impl::FitItem>> items;
+  std::vector<std::atomic<std::size_t>> remaining;  // per object: its fit items not yet done
+  std::vector<std::exception_ptr> object_errors;
 
-  // Between A and B (serial, cheap): per object its band and candidates.
-  const std::vector<Cluster>& clusters = scene.clusters;
-  const std::size_t n = clusters.size();
-  detection.objects.resize(n);
-  std::vector<std::vector<StageTiming>> object_timings(n);
-  std::vector<std::vector<int>> cands(n);
-  std::vector<FitContext> contexts(n);
-  std::vector<std::vector<Impl::FitItem>> items(n);
-  std::vector<std::pair<std::size_t, std::size_t>> order_b;  // (object, candidate)
-  for (std::size_t k = 0; k < n; ++k) {
-    const Cluster& cluster = clusters[k];
+  // B's order (never its results): the compared alternatives (c > 0) first -- the fits that
+  // tend to fail and so run a RANSAC's whole iteration budget, the longest items -- among them
+  // the longest expected (the last frame's time per point of that primitive times the
+  // cluster's points), then by cluster size.
+  std::vector<double> cost_rate;
+  {
+    const std::lock_guard<std::mutex> lock(im.cost_mutex);
+    cost_rate = im.ms_per_point;
+  }
+  cost_rate.resize(im.primitives.size(), 0.0);
+
+  struct Item {
+    enum Kind { kFilter, kVariation, kFit } kind;
+    std::size_t a, b;  // kFilter, kVariation: raw cluster; kFit: object, candidate
+  };
+  internal::TaskQueue<Item> queue(5 * num_raw + 1);  // A1, A2 and at most 3 fits per cluster
+  // Priorities: A1 > A2 > B; within A by raw points, within B as above.
+  const double kA1 = 3e12, kA2 = 2e12, kAlternative = 1e12;
+
+  // Object k's band, candidates and fit items; called once, when its id and Delta are known.
+  auto ready_object = [&](std::size_t k) {
+    const Cluster& cluster = filtered[order[k]];
     DetectedObject& object = detection.objects[k];
     object.id = cluster.id;
     object.indices = cluster.indices;
@@ -282,7 +282,7 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     object.centroid = sum / static_cast<double>(cluster.points.size());
     if (!select) {
       object.no_primitive_reason = "no primitive plugin configured";
-      continue;
+      return;
     }
     // Steps 5 and 6 of the pipeline (Sec. IV).
     const internal::SurfaceVariation& sv = variation[order[k]];
@@ -290,66 +290,127 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     object.delta = sv.delta;
     if (!sv.status.ok()) {
       object.no_primitive_reason = "selection: " + sv.status.message;
-      continue;
+      return;
     }
     const int chosen = internal::select_band(im.bands, sv.delta);
     if (chosen < 0) {
       object.no_primitive_reason = "no primitive claims delta " + std::to_string(sv.delta);
-      continue;
+      return;
     }
     object.band = im.bands[static_cast<std::size_t>(chosen)].first;
     contexts[k].seed = im.config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
     cands[k] = im.candidates(chosen);
     items[k].resize(cands[k].size());
-    for (std::size_t c = 0; c < cands[k].size(); ++c) order_b.emplace_back(k, c);
-  }
-
-  // Phases B and C. The compared alternatives (c > 0) first: they are the fits that tend to fail
-  // and so run a RANSAC's whole iteration budget, the longest items; among them the longest
-  // expected (the last frame's time per point of that primitive times the cluster's points),
-  // then by cluster size.
-  std::vector<double> cost_rate;
-  {
-    const std::lock_guard<std::mutex> lock(im.cost_mutex);
-    cost_rate = im.ms_per_point;
-  }
-  cost_rate.resize(im.primitives.size(), 0.0);
-  auto expected_ms = [&](const std::pair<std::size_t, std::size_t>& item) {
-    const std::size_t prim = static_cast<std::size_t>(cands[item.first][item.second]);
-    return cost_rate[prim] * static_cast<double>(clusters[item.first].points.size());
+    remaining[k].store(cands[k].size());
+    for (std::size_t c = 0; c < cands[k].size(); ++c) {
+      const std::size_t prim = static_cast<std::size_t>(cands[k][c]);
+      const double points = static_cast<double>(cluster.points.size());
+      // Expected ms scaled far above any point count, then the point count breaks ties.
+      const double priority = (c > 0 ? kAlternative : 0.0) + 1e6 * cost_rate[prim] * points + points;
+      queue.add(priority, Item{Item::kFit, k, c});
+    }
   };
-  std::stable_sort(order_b.begin(), order_b.end(), [&](const auto& a, const auto& b) {
-    const bool alt_a = a.second > 0, alt_b = b.second > 0;
-    if (alt_a != alt_b) return alt_a;
-    const double cost_a = expected_ms(a), cost_b = expected_ms(b);
-    if (cost_a != cost_b) return cost_a > cost_b;
-    return clusters[a.first].points.size() > clusters[b.first].points.size();
-  });
-  std::vector<std::atomic<std::size_t>> remaining(n);
-  for (std::size_t k = 0; k < n; ++k) remaining[k] = cands[k].size();
-  std::vector<std::exception_ptr> object_errors(n);
-  internal::parallel_for(order_b.size(), threads, [&](std::size_t i) {
-    const auto [k, c] = order_b[i];
-    const Primitive& primitive = *im.primitives[static_cast<std::size_t>(cands[k][c])];
-    im.run_fit(clusters[k], primitive, contexts[k], cands[k].size() > 1, items[k][c]);
-    if (remaining[k].fetch_sub(1) != 1) return;  // another fit of object k still runs
-    try {
-      im.finish_object(clusters[k], cands[k], contexts[k], items[k], detection.objects[k],
-                       object_timings[k]);
-    } catch (...) {
-      object_errors[k] = std::current_exception();
+  // One of raw cluster r's two conditions is met.
+  auto condition_met = [&](std::size_t r) {
+    if (pending[r].fetch_sub(1, std::memory_order_acq_rel) == 1 && !failed_a) {
+      ready_object(object_of[r]);
+    }
+  };
+  // The last A1: ids by filtered size (cluster_order drops the empty ones).
+  auto assign_ids = [&] {
+    if (failed_a) return;
+    order = internal::cluster_order(filtered);
+    const std::size_t n = order.size();
+    detection.objects.resize(n);
+    object_timings.resize(n);
+    cands.resize(n);
+    contexts.resize(n);
+    items.resize(n);
+    object_errors.resize(n);
+    remaining = std::vector<std::atomic<std::size_t>>(n);
+    for (std::size_t k = 0; k < n; ++k) {
+      filtered[order[k]].id = static_cast<int>(k);
+      object_of[order[k]] = k;
+    }
+    for (std::size_t k = 0; k < n; ++k) condition_met(order[k]);
+  };
+
+  for (std::size_t r = 0; r < num_raw; ++r) {
+    queue.add(kA1 + static_cast<double>(prefix.raw[r].size()), Item{Item::kFilter, r, 0});
+  }
+  queue.run(threads, [&](const Item& item) {
+    switch (item.kind) {
+      case Item::kFilter: {
+        const std::size_t r = item.a;
+        try {
+          filtered[r] = internal::filter_raw_cluster(cloud, prefix, r, im.config, ms_outliers[r],
+                                                     ms_smoothing[r]);
+        } catch (...) {
+          errors[r] = std::current_exception();
+          failed_a = true;
+        }
+        if (!failed_a && select && !filtered[r].points.empty()) {
+          queue.add(kA2 + static_cast<double>(filtered[r].points.size()),
+                    Item{Item::kVariation, r, 0});
+        } else {
+          pending[r].fetch_sub(1, std::memory_order_acq_rel);  // no Delta to wait for
+        }
+        if (a1_left.fetch_sub(1, std::memory_order_acq_rel) == 1) assign_ids();
+        break;
+      }
+      case Item::kVariation: {
+        const std::size_t r = item.a;
+        try {
+          const auto t0 = Clock::now();
+          variation[r] = internal::surface_variation(filtered[r].points, im.config.selection);
+          ms_selection[r] = ms_since(t0);
+        } catch (...) {
+          errors[r] = std::current_exception();
+          failed_a = true;
+        }
+        condition_met(r);
+        break;
+      }
+      case Item::kFit: {
+        const std::size_t k = item.a, c = item.b;
+        const Cluster& cluster = filtered[order[k]];
+        const Primitive& primitive = *im.primitives[static_cast<std::size_t>(cands[k][c])];
+        im.run_fit(cluster, primitive, contexts[k], cands[k].size() > 1, items[k][c]);
+        if (remaining[k].fetch_sub(1, std::memory_order_acq_rel) != 1) break;  // more to come
+        try {
+          im.finish_object(cluster, cands[k], contexts[k], items[k], detection.objects[k],
+                           object_timings[k]);
+        } catch (...) {
+          object_errors[k] = std::current_exception();
+        }
+        break;
+      }
     }
   });
+  for (const std::exception_ptr& e : errors) {
+    if (e) std::rethrow_exception(e);  // the one the serial order meets first
+  }
   for (const std::exception_ptr& e : object_errors) {
     if (e) std::rethrow_exception(e);
   }
+
+  internal::SceneSegmentation scene = internal::finish_segmentation(
+      std::move(prefix), std::move(filtered), order, ms_outliers, ms_smoothing);
+  detection.camera_to_base = scene.camera_to_base;
+  detection.frame_source = scene.frame_source;
+  detection.support_plane = std::move(scene.support_plane);
+  detection.timing_ms = std::move(scene.timings);
+
   // The next frame's schedule: this frame's time per point of each primitive's compared fits.
+  const std::vector<Cluster>& clusters = scene.clusters;
   std::vector<double> rate(im.primitives.size(), 0.0);
-  for (const auto& [k, c] : order_b) {
+  for (std::size_t k = 0; k < clusters.size(); ++k) {
     if (cands[k].size() < 2) continue;
-    const std::size_t prim = static_cast<std::size_t>(cands[k][c]);
     const double points = static_cast<double>(std::max<std::size_t>(1, clusters[k].points.size()));
-    rate[prim] = std::max(rate[prim], items[k][c].fit_ms / points);
+    for (std::size_t c = 0; c < cands[k].size(); ++c) {
+      const std::size_t prim = static_cast<std::size_t>(cands[k][c]);
+      rate[prim] = std::max(rate[prim], items[k][c].fit_ms / points);
+    }
   }
   {
     const std::lock_guard<std::mutex> lock(im.cost_mutex);
