@@ -563,10 +563,11 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
         "true).dump(2)`.\n"
         "- `threads/1|2/synth_5obj`: registered when DeploymentConfig has a `threads` member "
         "(detected at compile time, tests/bench/bench_pipeline.cpp); wall time, since CPU time "
-        "adds the threads up. The detector splits the frame into small items on the threads -- "
-        "A: per cluster outlier removal, MLS and surface variation, largest first; B: every "
-        "compared fit on its own, the alternatives first; C: per object the decision, completion "
-        "and grasps, as soon as its fits are done -- with the same Detection for any thread count "
+        "adds the threads up. The detector splits the frame into small items, each started as "
+        "soon as what it needs is done -- per cluster outlier removal and MLS, then its surface "
+        "variation; per object, once every MLS and its own surface variation are done, every "
+        "compared fit on its own (the alternatives first); per object the decision, completion "
+        "and grasps as soon as its fits are done -- with the same Detection for any thread count "
         "(docs/architecture.md, Threads). The second thread needs an idle core: with a load "
         "average above 1 the speed-up measures the other jobs as well.\n";
 
