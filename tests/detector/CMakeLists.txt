@@ -2,7 +2,9 @@
 primgrasp_add_test(test_detector_threads SOURCES test_threads.cpp
   LIBS primgrasp_core nlohmann_json::nlohmann_json Eigen3::Eigen LABELS detector)
 add_dependencies(test_detector_threads pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
-  pg_robot_parallel_gripper)
+  pg_robot_parallel_gripper pg_conformance_broken_throws)
+target_compile_definitions(test_detector_threads PRIVATE
+  PG_BROKEN_DIR="${PROJECT_BINARY_DIR}/tests/conformance_plugins")
 
 # Steady-state heap allocations of a reused Detector (issue 7): the bench's allocation counter
 # replaces malloc and operator new in this executable only.

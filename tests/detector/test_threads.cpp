@@ -2,6 +2,7 @@
 // same Detection, field by field and bit for bit, with 1, 2 and 3 threads. Every work item of
 // the detector computes on one thread in a fixed order and the items are reduced in object
 // order, so no tolerance is needed: any difference is a bug (a seed, a shared buffer, an order).
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -133,6 +134,30 @@ TEST(DetectorThreads, BadInputFailsTheSameWayWithTwoThreads) {
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("point 1234"), std::string::npos) << e.what();
+  }
+}
+
+// A plugin whose fit throws (tests/conformance/broken, variant `throws`: on clusters of fewer
+// than min_points points) while other items run: the detection fails with the plugin's own
+// exception whatever the thread count, and the detector is usable for the next frame.
+TEST(DetectorThreads, AFitThatThrowsFailsTheDetectionWithAnyThreadCount) {
+  for (int threads : {1, 2, 3}) {
+    PluginRegistry registry;
+    registry.add_search_path(PG_BROKEN_DIR);
+    // The seven clusters have 543-5946 points: the five below 3000 throw, the two above fit.
+    DeploymentConfig config = load_config_string(
+        "primitives: [broken_throws]\nbroken_throws: {min_points: 3000}\n", "deploy.yaml",
+        registry);
+    config.threads = threads;
+    const Detector detector(config, registry);
+    for (int frame = 0; frame < 2; ++frame) {
+      try {
+        detector.detect(scene_cloud(), "threads_scene");
+        FAIL() << "expected the plugin's exception, threads " << threads;
+      } catch (const std::runtime_error& e) {
+        EXPECT_STREQ(e.what(), "too few points") << "threads " << threads;
+      }
+    }
   }
 }
 
