@@ -289,18 +289,24 @@ TEST(ScaledSelection, WorkIsBoundedByMaxPoints) {
   EXPECT_EQ(internal::reduce_points(few, 100), few);
 }
 
+// A tilted cylinder with a box beside it (1 mm noise): two scales and an edge in one cluster.
+Cluster cylinder_and_box() {
+  SampleOptions so;
+  so.noise = 0.001;
+  Cluster c = testing::sample_cylinder({0, 0, 0.06}, {0.3, 0.1, 1.0}, 0.035, 0.12, so);
+  const Cluster b = testing::sample_box({0.09, 0.02, 0.03}, testing::yaw_rotation(0.4),
+                                        {0.06, 0.05, 0.06}, so);
+  c.points.insert(c.points.end(), b.points.begin(), b.points.end());
+  return c;
+}
+
 // The neighbourhoods are gathered per grid cell and tested in bulk (selection.cpp): every
 // sigma must be that of one independent radius search per point (a PCL k-d tree, the k nearest
 // where the radius holds fewer), with Eq. (1)-(4) written out here with std::exp. Tolerance 1e-9:
 // the Gaussian weight's relative error bound (GaussianWeightMatchesExpOnItsDomain) times sigma's
 // range [0, 1/3], with room for rounding. A neighbour lost or added moves sigma by ~1e-4 or more.
 TEST(SurfaceVariation, SigmaIsThatOfARadiusSearchPerPoint) {
-  SampleOptions so;
-  so.noise = 0.001;
-  Cluster c = testing::sample_cylinder({0, 0, 0.06}, {0.3, 0.1, 1.0}, 0.035, 0.12, so);
-  const Cluster b = testing::sample_box({0.09, 0.02, 0.03}, testing::yaw_rotation(0.4),
-                                        {0.06, 0.05, 0.06}, so);
-  c.points.insert(c.points.end(), b.points.begin(), b.points.end());  // two scales, an edge
+  const Cluster c = cylinder_and_box();
   SelectionOptions o;
   o.max_points = 1000000;  // no reduction
   o.queries = 0;           // and every point is a query point
@@ -368,12 +374,7 @@ TEST(SurfaceVariation, QueryPointsAreEvenlySpread) {
 // A query point's sigma is its sigma with every point queried, bit for bit (the neighbours are
 // all the reduced points either way), and Delta is Eq. (5) over the query points' sigmas.
 TEST(SurfaceVariation, QuerySigmasAreThoseOfEveryPoint) {
-  SampleOptions so;
-  so.noise = 0.001;
-  Cluster c = testing::sample_cylinder({0, 0, 0.06}, {0.3, 0.1, 1.0}, 0.035, 0.12, so);
-  const Cluster b = testing::sample_box({0.09, 0.02, 0.03}, testing::yaw_rotation(0.4),
-                                        {0.06, 0.05, 0.06}, so);
-  c.points.insert(c.points.end(), b.points.begin(), b.points.end());
+  const Cluster c = cylinder_and_box();
   for (double factor : {1.25, 0.0}) {  // 0: the paper's N nearest
     SelectionOptions all;
     all.radius_factor = factor;
