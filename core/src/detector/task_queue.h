@@ -57,10 +57,10 @@ class TaskQueue {
         }
         lock.lock();
         --running_;
-        if (running_ == 0 && heap_.empty()) ready_.notify_all();  // done: wake the waiting
       }
       lock.unlock();
-      ready_.notify_all();  // the others may be waiting for the last running item
+      // The others may be waiting for this, the last running item: done, or failed.
+      ready_.notify_all();
     };
     std::vector<std::thread> pool;
     const int workers = std::max(threads, 1);
