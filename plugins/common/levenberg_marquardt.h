@@ -1,56 +1,55 @@
-// The Levenberg-Marquardt refinement settings shared by the in-tree primitive fits (Sec. IV-B:
-// "non-linear Levenberg-Marquardt optimization for the cylinder and sphere"). Include only from
-// the .cpp that already includes Ceres.
+// The Levenberg-Marquardt refinement shared by the in-tree primitive fits (Sec. IV-B:
+// "non-linear Levenberg-Marquardt optimization for the cylinder and sphere"), on
+// ceres::TinySolver, Ceres' dense solver for problems of a few parameters. Include only from a
+// plugin's .cpp (or its internal residual headers).
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 
-#include <ceres/ceres.h>
+#include <Eigen/Core>
+#include <ceres/tiny_solver.h>
+
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::plugin_support {
 
-// Trust-region LM with a dense QR solve (a handful of parameters), single-threaded for
-// determinism, silent, at most 50 iterations.
-inline ceres::Solver::Options levenberg_marquardt_options() {
-  ceres::Solver::Options options;
-  options.minimizer_type = ceres::TRUST_REGION;
-  options.trust_region_strategy_type = ceres::LEVENBERG_MARQUARDT;
-  options.linear_solver_type = ceres::DENSE_QR;
-  options.max_num_iterations = 50;
-  options.num_threads = 1;
-  options.logging_type = ceres::SILENT;
-  options.minimizer_progress_to_stdout = false;
-  return options;
+// Minimises the sum of squared residuals of `f` from `x` (in place). `Residuals` is a functor in
+// TinySolver's form (Scalar = double, NUM_RESIDUALS = Eigen::Dynamic, a fixed NUM_PARAMETERS,
+// NumResiduals(), operator()(x, residuals, jacobian) with a column-major jacobian or nullptr)
+// with one more member, `double sum_of_squares(const double* x) const`.
+//
+// Stopping, as Ceres' Solver defaults: at most 50 iterations; a step that changes the sum of
+// squares by less than 1e-6 of its value at the start (TinySolver's function tolerance is
+// absolute, so it is set here from that value); scaled gradient below 1e-10; step below 1e-8
+// relative to |x|.
+//
+// The solver is this thread's, kept from solve to solve: its matrices keep their storage while
+// NumResiduals() stays the same, so a functor that always reports the same row count solves
+// without allocating (see padded_rows). Returns false when the result is not finite.
+template <class Residuals>
+bool levenberg_marquardt(const Residuals& f,
+                         Eigen::Matrix<double, Residuals::NUM_PARAMETERS, 1>& x) {
+  using Solver = ceres::TinySolver<Residuals>;
+  Solver& solver = thread_scratch<Solver>();
+  solver.options.max_num_iterations = 50;
+  solver.options.function_tolerance = 1e-6 * f.sum_of_squares(x.data());
+  solver.Solve(f, &x);
+  return x.allFinite();
 }
 
-// One fit's Ceres problem kept across fits (per thread: make it thread_local), so that a steady
-// stream of fits allocates nothing new: its parameter blocks stay, and replace() swaps in the one
-// residual block of `cost` (owned here, reused) for new data. Solving it is solving a new
-// problem with the same blocks in the same order (Ceres reads the parameters from their arrays).
-template <typename Cost>
-struct ReusedProblem {
-  static ceres::Problem::Options problem_options() {
-    ceres::Problem::Options p;
-    p.cost_function_ownership = ceres::DO_NOT_TAKE_OWNERSHIP;  // `cost`, reused
-    return p;
-  }
-  ceres::Problem problem{problem_options()};
-  Cost cost;
-  ceres::ResidualBlockId block = nullptr;
+// The row count of a solve over n residuals from a fit with a point budget (at most `budget`
+// points, 0: no budget): the budget when it bounds n, so every solve of that fit has the same
+// size and the solver's matrices are reused; else n. The functor fills the rows past n with
+// zero residuals and zero derivatives, which add nothing to the cost, J^T J or the gradient.
+inline int padded_rows(std::size_t n, int budget) {
+  return budget > 0 && n <= static_cast<std::size_t>(budget) ? budget : static_cast<int>(n);
+}
 
-  // The residual block of `cost` (reset by the caller first) over these parameter blocks.
-  template <typename... Blocks>
-  void replace(Blocks*... parameters) {
-    if (block != nullptr) problem.RemoveResidualBlock(block);
-    block = problem.AddResidualBlock(&cost, nullptr, parameters...);
-  }
-};
-
-// A residual r robustified by Huber's loss of scale `delta` (Ceres' HuberLoss: rho(s) = s for
+// A residual r robustified by Huber's loss of scale `delta` (as Ceres' HuberLoss: rho(s) = s for
 // s <= delta^2, 2 delta sqrt(s) - delta^2 above) as a pseudo-residual r' with r'^2 = rho(r^2),
-// so a cost function with many residuals in one block minimises the same Huber cost as one
-// block per residual with a HuberLoss. *derivative = dr'/dr, which scales the residual's
-// Jacobian. delta <= 0: r unchanged.
+// so a least-squares solver minimises the Huber cost. *derivative = dr'/dr, which scales the
+// residual's Jacobian row. delta <= 0: r unchanged.
 inline double huber_residual(double r, double delta, double* derivative) {
   const double a = std::abs(r);
   if (!(delta > 0.0) || a <= delta) {

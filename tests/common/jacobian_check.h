@@ -1,45 +1,45 @@
-// Test helper: a ceres::CostFunction's analytic Jacobians against central differences.
+// Test helper: the analytic Jacobian of a least-squares functor in ceres::TinySolver's form
+// (plugins/common/levenberg_marquardt.h) against central differences.
 #pragma once
 
+#include <cstddef>
 #include <vector>
 
-#include <ceres/cost_function.h>
 #include <gtest/gtest.h>
 
 namespace primgrasp::testing {
 
-// Evaluates `cost` at `blocks` (one vector per parameter block, sizes as the cost declares)
-// and expects every Jacobian entry within `tolerance` of (r(x + h) - r(x - h)) / 2h. Returns
-// the residuals at `blocks`.
-inline std::vector<double> expect_jacobian_matches_central_differences(
-    const ceres::CostFunction& cost, std::vector<std::vector<double>> blocks,
-    double h = 1e-7, double tolerance = 1e-5) {
-  const std::vector<int>& sizes = cost.parameter_block_sizes();
-  const int n = cost.num_residuals();
-  std::vector<const double*> params;
-  std::vector<std::vector<double>> jac;
-  std::vector<double*> jacobians;
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    params.push_back(blocks[b].data());
-    jac.emplace_back(static_cast<std::size_t>(n * sizes[b]));
-  }
-  for (auto& j : jac) jacobians.push_back(j.data());
+// Evaluates `f` at `x` (Residuals::NUM_PARAMETERS values) and expects every entry of its
+// column-major Jacobian within `tolerance` of (r(x + h) - r(x - h)) / 2h, and its
+// sum_of_squares(x) to be that of the residuals. Returns the residuals at `x`.
+template <class Residuals>
+std::vector<double> expect_jacobian_matches_central_differences(const Residuals& f,
+                                                                std::vector<double> x,
+                                                                double h = 1e-7,
+                                                                double tolerance = 1e-5) {
+  const int n = f.NumResiduals();
+  const int p = Residuals::NUM_PARAMETERS;
+  EXPECT_EQ(static_cast<int>(x.size()), p);
   std::vector<double> residuals(static_cast<std::size_t>(n));
-  EXPECT_TRUE(cost.Evaluate(params.data(), residuals.data(), jacobians.data()));
-  for (std::size_t b = 0; b < blocks.size(); ++b) {
-    for (int j = 0; j < sizes[b]; ++j) {
-      std::vector<double> plus(static_cast<std::size_t>(n)), minus(static_cast<std::size_t>(n));
-      const double keep = blocks[b][j];
-      blocks[b][j] = keep + h;
-      EXPECT_TRUE(cost.Evaluate(params.data(), plus.data(), nullptr));
-      blocks[b][j] = keep - h;
-      EXPECT_TRUE(cost.Evaluate(params.data(), minus.data(), nullptr));
-      blocks[b][j] = keep;
-      for (int i = 0; i < n; ++i) {
-        EXPECT_NEAR(jac[b][static_cast<std::size_t>(i * sizes[b] + j)],
-                    (plus[i] - minus[i]) / (2 * h), tolerance)
-            << "block " << b << " coordinate " << j << " residual " << i;
-      }
+  std::vector<double> jacobian(static_cast<std::size_t>(n) * p);
+  EXPECT_TRUE(f(x.data(), residuals.data(), jacobian.data()));
+  double sum = 0.0;
+  for (const double r : residuals) sum += r * r;
+  EXPECT_NEAR(f.sum_of_squares(x.data()), sum, 1e-12 * (1.0 + sum));
+  for (int j = 0; j < p; ++j) {
+    std::vector<double> plus(static_cast<std::size_t>(n)), minus(static_cast<std::size_t>(n));
+    const double keep = x[static_cast<std::size_t>(j)];
+    x[static_cast<std::size_t>(j)] = keep + h;
+    EXPECT_TRUE(f(x.data(), plus.data(), nullptr));
+    x[static_cast<std::size_t>(j)] = keep - h;
+    EXPECT_TRUE(f(x.data(), minus.data(), nullptr));
+    x[static_cast<std::size_t>(j)] = keep;
+    for (int i = 0; i < n; ++i) {
+      EXPECT_NEAR(jacobian[static_cast<std::size_t>(j * n + i)],
+                  (plus[static_cast<std::size_t>(i)] - minus[static_cast<std::size_t>(i)]) /
+                      (2 * h),
+                  tolerance)
+          << "parameter " << j << " residual " << i;
     }
   }
   return residuals;

@@ -555,21 +555,52 @@ TEST(CylinderRansacCount, CountsExactlyWhatPclCounts) {
   }
 }
 
-// The one-block residuals of the LM refinement (cylinder_residuals.h): their analytic
-// derivatives against central differences (h = 1e-7: they err by about 1e-8 here, rounding / h
-// dominating), on points inside and outside the Huber scale.
+// The residuals of the LM refinement (cylinder_residuals.h): their analytic derivatives over the
+// chart against central differences (h = 1e-7: they err by about 1e-8 here, rounding / h
+// dominating), away from the chart's start, on points inside and outside the Huber scale, with
+// the radius free and fixed; the padding rows are zero.
 TEST(CylinderResidualsTest, JacobianMatchesFiniteDifferences) {
   const std::vector<Eigen::Vector3d> points = {
       {0.036, 0.0, 0.02}, {-0.02, 0.03, 0.09}, {0.0, -0.05, 0.0}, {0.01, 0.0, 0.04}};
   const std::vector<int> indices = {0, 1, 2, 3};
   const double huber = 0.005;
-  const cylinder_detail::CylinderResiduals cost(points, indices, huber);
-  const Eigen::Vector3d axis = Eigen::Vector3d(0.05, -0.02, 1.0).normalized();
+  const cylinder_detail::CylinderChart chart({0.001, -0.002, 0.01},
+                                             Eigen::Vector3d(0.05, -0.02, 1.0).normalized());
+  const cylinder_detail::CylinderResiduals<true> free_radius(chart, points, indices, huber, 6);
   const std::vector<double> r = testing::expect_jacobian_matches_central_differences(
-      cost, {{0.001, -0.002, 0.01}, {axis.x(), axis.y(), axis.z()}, {0.035}});
+      free_radius, {0.002, -0.001, 0.03, -0.05, 0.035});
+  ASSERT_EQ(r.size(), 6u);
   // Points 2 and 3 lie beyond the Huber scale: their residuals are the robust ones.
   EXPECT_GT(std::abs(r[2]), huber);
   EXPECT_GT(std::abs(r[3]), huber);
+  EXPECT_EQ(r[4], 0.0);
+  EXPECT_EQ(r[5], 0.0);
+  // Point 0's unrobustified residual, from the chart's cylinder.
+  const double x[5] = {0.002, -0.001, 0.03, -0.05, 0.035};
+  const Eigen::Vector3d a = chart.direction(x).normalized();
+  const Eigen::Vector3d d = points[0] - chart.point(x);
+  EXPECT_NEAR(r[0], (d - d.dot(a) * a).norm() - 0.035, 1e-12);
+
+  const cylinder_detail::CylinderResiduals<false> fixed_radius(chart, points, indices, huber, 4,
+                                                               0.035);
+  const std::vector<double> rf = testing::expect_jacobian_matches_central_differences(
+      fixed_radius, {0.002, -0.001, 0.03, -0.05});
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rf[i], r[i]) << i;
+}
+
+// The chart's start is the cylinder it was made from, and it reaches the axes around it.
+TEST(CylinderResidualsTest, ChartStartsAtItsCylinder) {
+  const Eigen::Vector3d c0(0.1, 0.2, 0.3), a0 = Eigen::Vector3d(1, 2, 3).normalized();
+  const cylinder_detail::CylinderChart chart(c0, a0);
+  const double zero[4] = {0, 0, 0, 0};
+  EXPECT_EQ(chart.point(zero), c0);
+  EXPECT_NEAR((chart.direction(zero).normalized() - a0).norm(), 0.0, 1e-15);
+  EXPECT_NEAR(chart.b1.dot(a0), 0.0, 1e-15);
+  EXPECT_NEAR(chart.b2.dot(a0), 0.0, 1e-15);
+  EXPECT_NEAR(chart.b1.dot(chart.b2), 0.0, 1e-15);
+  // An axis 60 deg from a0 is x2 = tan(60 deg) along b1.
+  const double tilted[4] = {0, 0, std::tan(M_PI / 3), 0};
+  EXPECT_NEAR(std::acos(chart.direction(tilted).normalized().dot(a0)), M_PI / 3, 1e-12);
 }
 
 TEST_F(CylinderTest, SuppliedNormalsAreUsed) {

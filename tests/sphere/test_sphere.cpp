@@ -60,15 +60,20 @@ TEST(SphereFit, RecoversCentreAndRadiusOnViews) {
               worst_r * 1e3);
 }
 
-// The one-block residuals of the LM refinement (sphere_residuals.h): analytic derivatives
-// against central differences (they err by about 1e-8 at h = 1e-7).
+// The residuals of the LM refinement (sphere_residuals.h): analytic derivatives against central
+// differences (they err by about 1e-8 at h = 1e-7), radius free and fixed; padding rows zero.
 TEST(SphereResidualsTest, JacobianMatchesFiniteDifferences) {
   const std::vector<Eigen::Vector3d> points = {
       {0.04, 0.0, 0.01}, {-0.02, 0.03, 0.05}, {0.0, -0.05, 0.0}, {0.3, 0.2, -0.1}};
-  const sphere_detail::SphereResiduals cost(points, {0, 1, 2, 3});
+  const std::vector<int> indices = {0, 1, 2, 3};
   const std::vector<double> r = testing::expect_jacobian_matches_central_differences(
-      cost, {{0.001, -0.002, 0.01}, {0.04}});
+      sphere_detail::SphereResiduals<true>(points, indices, 5), {0.001, -0.002, 0.01, 0.04});
+  ASSERT_EQ(r.size(), 5u);
   EXPECT_NEAR(r[0], Eigen::Vector3d(0.039, 0.002, 0.0).norm() - 0.04, 1e-12);
+  EXPECT_EQ(r[4], 0.0);
+  const std::vector<double> rf = testing::expect_jacobian_matches_central_differences(
+      sphere_detail::SphereResiduals<false>(points, indices, 4, 0.04), {0.001, -0.002, 0.01});
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(rf[i], r[i]) << i;
 }
 
 TEST(SphereFit, DeterministicForSameSeed) {

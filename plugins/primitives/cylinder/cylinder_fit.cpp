@@ -11,8 +11,6 @@
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
-#include <ceres/ceres.h>
-#include <ceres/manifold.h>
 
 #include "common/levenberg_marquardt.h"
 #include "common/point_budget.h"
@@ -224,35 +222,32 @@ double surface_distance(const Cyl& c, const Eigen::Vector3d& p) {
   return (d - d.dot(c.axis) * c.axis).norm() - c.radius;
 }
 
-// Levenberg-Marquardt over (point on axis, unit axis on S^2, bounded radius).
+// Levenberg-Marquardt over the axis line (cylinder_residuals.h's chart around c) and the
+// radius, bounded (not clamped afterwards): the solve with the radius free; if its radius leaves
+// [radius_min, radius_max], the solve with the radius fixed at the nearer bound, from c (the
+// minimum on that bound). Every inlier's residual is Huber-robustified.
 bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inliers,
             const CylinderOptions& o, Cyl& c) {
-  // The problem is kept per thread across refinements (plugin_support::ReusedProblem), with
-  // the axis' manifold.
-  struct Lm : plugin_support::ReusedProblem<cylinder_detail::CylinderResiduals> {
-    double point[3] = {0, 0, 0}, axis[3] = {0, 0, 1}, radius = 0.0;
-  };
-  Lm& lm = thread_scratch<Lm>();
-  double* const point = lm.point;
-  double* const axis = lm.axis;
-  double& radius = lm.radius;
-  point[0] = c.point.x(), point[1] = c.point.y(), point[2] = c.point.z();
-  axis[0] = c.axis.x(), axis[1] = c.axis.y(), axis[2] = c.axis.z();
-  radius = std::clamp(c.radius, o.radius_min, o.radius_max);
-  ceres::Problem& problem = lm.problem;
-  // One block of every inlier's Huber-robustified residual (cylinder_residuals.h).
-  lm.cost.reset(pts, inliers, o.distance_threshold);
-  lm.replace(point, axis, &radius);
-  if (!problem.HasManifold(axis)) problem.SetManifold(axis, new ceres::SphereManifold<3>());
-  problem.SetParameterLowerBound(&radius, 0, o.radius_min);
-  problem.SetParameterUpperBound(&radius, 0, o.radius_max);
-  static const ceres::Solver::Options options = plugin_support::levenberg_marquardt_options();
-  ceres::Solver::Summary summary;
-  ceres::Solve(options, &problem, &summary);
-  if (!summary.IsSolutionUsable()) return false;
-  Cyl out{{point[0], point[1], point[2]}, {axis[0], axis[1], axis[2]}, radius};
-  if (!out.finite() || !(out.axis.norm() > 0.5)) return false;
-  out.axis.normalize();
+  const cylinder_detail::CylinderChart chart(c.point, c.axis);
+  const int rows = plugin_support::padded_rows(inliers.size(), o.max_points);
+  const double huber = o.distance_threshold;
+  Eigen::Matrix<double, 5, 1> free_x;
+  free_x << 0.0, 0.0, 0.0, 0.0, std::clamp(c.radius, o.radius_min, o.radius_max);
+  using Free = cylinder_detail::CylinderResiduals<true>;
+  using Fixed = cylinder_detail::CylinderResiduals<false>;
+  bool solved =
+      plugin_support::levenberg_marquardt(Free(chart, pts, inliers, huber, rows), free_x);
+  Eigen::Vector4d x = free_x.head<4>();
+  double radius = free_x[4];
+  if (solved && (radius < o.radius_min || radius > o.radius_max)) {
+    radius = radius < o.radius_min ? o.radius_min : o.radius_max;
+    x.setZero();
+    solved = plugin_support::levenberg_marquardt(Fixed(chart, pts, inliers, huber, rows, radius),
+                                                 x);
+  }
+  if (!solved) return false;
+  Cyl out{chart.point(x.data()), chart.direction(x.data()).normalized(), radius};
+  if (!out.finite()) return false;
   c = out;
   return true;
 }

@@ -6,7 +6,6 @@
 #include <memory>
 #include <string>
 
-#include <ceres/ceres.h>
 #include <Eigen/Eigenvalues>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -86,7 +85,12 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
   // RANSAC hypothesis in coordinates centred on the mean, for float precision, on the point
   // budget's even subsample (sample index k is cluster point sample[k]).
   // Buffers kept per thread across fits (fit is const and may run on several threads at once).
-  thread_local std::vector<int> sample, kept;
+  struct Scratch {
+    std::vector<int> sample, kept, refined;  // refined: cluster indices of the RANSAC inliers
+  };
+  Scratch& scratch = thread_scratch<Scratch>();
+  std::vector<int>& sample = scratch.sample;
+  std::vector<int>& kept = scratch.kept;
   plugin_support::even_sample(points.size(), o.max_points, sample);
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
   cloud->resize(sample.size());
@@ -105,31 +109,28 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
     return out;
   }
   ransac.getModelCoefficients(coeff);
-  // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards). The
-  // problem is kept per thread across fits (plugin_support::ReusedProblem).
-  struct Lm : plugin_support::ReusedProblem<SphereResiduals> {
-    std::vector<int> refined;  // cluster indices of the RANSAC inliers, one residual block
-    double c[3] = {0, 0, 0}, r[1] = {0};
-  };
-  Lm& lm = thread_scratch<Lm>();
-  double* const c = lm.c;
-  double* const r = lm.r;
-  c[0] = coeff[0] + mean.x(), c[1] = coeff[1] + mean.y(), c[2] = coeff[2] + mean.z();
-  r[0] = std::clamp(static_cast<double>(coeff[3]), o.radius_min, o.radius_max);
-  ceres::Problem& problem = lm.problem;
-  lm.refined.clear();
-  for (const auto k : ransac_inliers) lm.refined.push_back(static_cast<int>(sample[k]));
-  lm.cost.reset(points, lm.refined);
-  lm.replace(c, r);
-  problem.SetParameterLowerBound(r, 0, o.radius_min);
-  problem.SetParameterUpperBound(r, 0, o.radius_max);
-  static const ceres::Solver::Options so = plugin_support::levenberg_marquardt_options();
-  ceres::Solver::Summary summary;
-  ceres::Solve(so, &problem, &summary);
-  Eigen::Vector3d center(c[0], c[1], c[2]);
-  double radius = r[0];
-  if (!summary.IsSolutionUsable() || !center.allFinite() || !std::isfinite(radius)) {
-    out.status = error(Status::Code::kInternal, "sphere refinement failed: " + summary.message);
+  // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards): the
+  // solve with the radius free; if its radius leaves [radius_min, radius_max], the solve with the
+  // radius fixed at the nearer bound, from the RANSAC centre (the minimum on that bound).
+  std::vector<int>& refined = scratch.refined;
+  refined.clear();
+  for (const auto k : ransac_inliers) refined.push_back(static_cast<int>(sample[k]));
+  const int rows = plugin_support::padded_rows(refined.size(), o.max_points);
+  const Eigen::Vector3d start(coeff[0] + mean.x(), coeff[1] + mean.y(), coeff[2] + mean.z());
+  Eigen::Vector4d free_x;
+  free_x << start, std::clamp(static_cast<double>(coeff[3]), o.radius_min, o.radius_max);
+  bool solved =
+      plugin_support::levenberg_marquardt(SphereResiduals<true>(points, refined, rows), free_x);
+  Eigen::Vector3d center = free_x.head<3>();
+  double radius = free_x[3];
+  if (solved && (radius < o.radius_min || radius > o.radius_max)) {
+    radius = radius < o.radius_min ? o.radius_min : o.radius_max;
+    center = start;
+    solved = plugin_support::levenberg_marquardt(
+        SphereResiduals<false>(points, refined, rows, radius), center);
+  }
+  if (!solved || !center.allFinite() || !std::isfinite(radius)) {
+    out.status = error(Status::Code::kInternal, "sphere refinement gave a non-finite sphere");
     return out;
   }
 

@@ -1,56 +1,71 @@
-// The sphere's least-squares residuals for Ceres (Sec. IV-B: Levenberg-Marquardt refinement),
-// all inliers in one residual block with analytic derivatives. Internal to the plugin.
+// The sphere's least-squares residuals for the Levenberg-Marquardt refinement (Sec. IV-B), in
+// ceres::TinySolver's functor form (plugin_support::levenberg_marquardt), analytic derivatives.
+// Internal to the plugin.
 #pragma once
 
 #include <cmath>
+#include <cstddef>
 #include <vector>
 
 #include <Eigen/Core>
-#include <ceres/cost_function.h>
 
 namespace primgrasp::sphere_detail {
 
-// Parameter blocks: centre c (3), radius R (1). Residual i: r_i = |p_i - c| - R;
-// dr/dc = -(p_i - c) / |p_i - c|, dr/dR = -1.
-class SphereResiduals : public ceres::CostFunction {
+// Parameters x = (centre c (3), radius R) when kFreeRadius, else x = c with R fixed. Residual i,
+// for point p_i (points[indices[i]]): r_i = |p_i - c| - R; dr/dc = -(p_i - c) / |p_i - c|,
+// dr/dR = -1. Rows from indices.size() to `rows` are zero (plugin_support::padded_rows).
+template <bool kFreeRadius>
+class SphereResiduals {
  public:
-  SphereResiduals(const std::vector<Eigen::Vector3d>& points, std::vector<int> indices)
-      : own_indices_(std::move(indices)) {
-    *mutable_parameter_block_sizes() = {3, 1};
-    reset(points, own_indices_);
-  }
-  SphereResiduals() { *mutable_parameter_block_sizes() = {3, 1}; }  // no residual yet
+  using Scalar = double;
+  enum { NUM_RESIDUALS = Eigen::Dynamic, NUM_PARAMETERS = kFreeRadius ? 4 : 3 };
 
-  // Other points / indices (held by reference: they outlive every Evaluate) for a reused
-  // object; only while it is in no ceres::Problem (remove its residual block first).
-  void reset(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices) {
-    points_ = &points;
-    indices_ = &indices;
-    set_num_residuals(static_cast<int>(indices.size()));
-  }
+  // `points` and `indices` are held by reference and must outlive the solve.
+  SphereResiduals(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices,
+                  int rows, double fixed_radius = 0.0)
+      : points_(points), indices_(indices), rows_(rows), fixed_radius_(fixed_radius) {}
 
-  bool Evaluate(double const* const* parameters, double* residuals,
-                double** jacobians) const override {
-    const Eigen::Map<const Eigen::Vector3d> c(parameters[0]);
-    const double radius = parameters[1][0];
-    const std::vector<Eigen::Vector3d>& points = *points_;
-    const std::vector<int>& indices = *indices_;
-    for (std::size_t i = 0; i < indices.size(); ++i) {
-      const Eigen::Vector3d d = points[static_cast<std::size_t>(indices[i])] - c;
+  int NumResiduals() const { return rows_; }
+
+  bool operator()(const double* x, double* residuals, double* jacobian) const {
+    const Eigen::Map<const Eigen::Vector3d> c(x);
+    const double radius = kFreeRadius ? x[3] : fixed_radius_;
+    const std::size_t n = indices_.size();
+    const std::size_t rows = static_cast<std::size_t>(rows_);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Vector3d d = points_[static_cast<std::size_t>(indices_[i])] - c;
       // The tiny constant keeps the derivative finite for a point exactly at the centre.
       const double norm = std::sqrt(d.squaredNorm() + 1e-18);
       residuals[i] = norm - radius;
-      if (jacobians == nullptr) continue;
-      if (jacobians[0] != nullptr) Eigen::Map<Eigen::Vector3d>(jacobians[0] + 3 * i) = -d / norm;
-      if (jacobians[1] != nullptr) jacobians[1][i] = -1.0;
+      if (jacobian == nullptr) continue;
+      for (int k = 0; k < 3; ++k) jacobian[k * rows + i] = -d[k] / norm;
+      if (kFreeRadius) jacobian[3 * rows + i] = -1.0;
+    }
+    for (std::size_t i = n; i < rows; ++i) {
+      residuals[i] = 0.0;
+      if (jacobian == nullptr) continue;
+      for (int k = 0; k < NUM_PARAMETERS; ++k) jacobian[k * rows + i] = 0.0;
     }
     return true;
   }
 
+  double sum_of_squares(const double* x) const {
+    const Eigen::Map<const Eigen::Vector3d> c(x);
+    const double radius = kFreeRadius ? x[3] : fixed_radius_;
+    double s = 0.0;
+    for (const int i : indices_) {
+      const double r = std::sqrt((points_[static_cast<std::size_t>(i)] - c).squaredNorm() + 1e-18) -
+                       radius;
+      s += r * r;
+    }
+    return s;
+  }
+
  private:
-  std::vector<int> own_indices_;  // the constructor's
-  const std::vector<Eigen::Vector3d>* points_ = nullptr;
-  const std::vector<int>* indices_ = nullptr;
+  const std::vector<Eigen::Vector3d>& points_;
+  const std::vector<int>& indices_;
+  int rows_;
+  double fixed_radius_;
 };
 
 }  // namespace primgrasp::sphere_detail
