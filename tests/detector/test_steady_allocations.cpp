@@ -30,15 +30,17 @@ objects:
   - {type: cylinder, radius: 0.035, height: 0.11, position: [0.1, 0.05]}
 )";
 
-// Beyond a copy of the output, per frame. Measured on this scene when the test was written:
-// 4283, of which about 2270 inside ceres::Solve (the cylinder's and sphere's Levenberg-Marquardt:
-// Ceres builds its evaluator, linear solver and line search anew on every solve), 1380 in the
-// surface variation (core/src/selection: its k-d tree queries), 240 in the box plugin (the plane
-// RANSAC of a compared candidate) and about 400 a few per cluster and per fit (PCL's RANSAC
-// objects, the circle fit's QR). The bound leaves 17% for a change of those libraries and is
-// far below what an allocation per point or per RANSAC hypothesis in a loop costs (clusters of
-// 1300 and 2300 points, up to 1000 hypotheses per RANSAC): such a regression fails it.
-constexpr std::uint64_t kBound = 5000;
+// Beyond a copy of the output, per frame. Measured on this scene: 4283 when the test was written
+// (about 2270 inside ceres::Solve, 1380 in the surface variation's k-d tree queries); 343 since
+// the fits' Levenberg-Marquardt runs on ceres::TinySolver with matrices of a fixed size and the
+// surface variation's k nearest come from its grid (issue 7, docs/architecture.md). Of those 343,
+// about 60% in the fits (PCL's RANSAC model and sample buffers, one set per fit and per box
+// plane; the plugins' per-fit vectors; the model's parameters), the rest the detector's work
+// items and stage timings, a few vectors per cluster and the voxel reduction's VoxelGrid. The
+// bound leaves 16% for a change of those libraries and is far
+// below what an allocation per point, per RANSAC hypothesis or per LM iteration costs (clusters
+// of 1300 and 2300 points, up to 1000 hypotheses per RANSAC): such a regression fails it.
+constexpr std::uint64_t kBound = 400;
 
 // The Detection without its measured times.
 nlohmann::json comparable(const Detection& d) {

@@ -13,6 +13,7 @@
 #include <pcl/point_types.h>
 
 #include "primgrasp/error.h"
+#include "primgrasp/point_grid.h"
 #include "selection/selection.h"
 #include "dev_objects.h"
 #include "synthetic_clusters.h"
@@ -349,6 +350,54 @@ TEST(SurfaceVariation, SigmaIsThatOfARadiusSearchPerPoint) {
     EXPECT_LT(worst, 1e-9) << "radius_factor " << factor;
     if (factor < 1.0) EXPECT_GT(short_radius, 0);  // the k-nearest path is exercised too
   }
+}
+
+// PointGrid::nearest_k, which surface variation uses for the N nearest: the k nearest of a FLANN
+// k-d tree search (PCL's KdTreeFLANN, exact and sorted), the same squared distances bit for bit
+// and the same indices in the same order, for k from 1 to every point and cells from a tenth of
+// the point spacing to the whole extent, on a noisy surface plus a far-off group of points (so
+// some queries need many rings). The points are random, so no two distances tie.
+TEST(PointGridNearest, KNearestAreThoseOfAKdTree) {
+  std::srand(11);
+  auto uniform = [] { return static_cast<float>(std::rand()) / RAND_MAX; };
+  std::vector<float> xyz;
+  for (int i = 0; i < 1500; ++i) {  // a 20 cm x 15 cm sheet, 2 mm of noise
+    xyz.insert(xyz.end(), {0.2f * uniform(), 0.15f * uniform(), 0.002f * uniform()});
+  }
+  for (int i = 0; i < 40; ++i) {  // 40 points 30 cm away
+    xyz.insert(xyz.end(), {0.5f + 0.01f * uniform(), 0.1f * uniform(), 0.3f});
+  }
+  const int n = static_cast<int>(xyz.size() / 3);
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (int i = 0; i < n; ++i) cloud->push_back(pcl::PointXYZ(xyz[3 * i], xyz[3 * i + 1], xyz[3 * i + 2]));
+  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
+  tree.setInputCloud(cloud);
+  std::vector<int> idx;
+  std::vector<float> d2;
+  std::vector<std::pair<float, int>> got;
+  for (double cell : {0.0005, 0.004, 0.03, 1.0}) {
+    PointGrid grid;
+    grid.build(xyz.data(), static_cast<std::size_t>(n), 3, cell);
+    for (int k : {1, 7, 30, 100, n}) {
+      for (int i = 0; i < n; i += (k == n ? 97 : 13)) {
+        const int found = tree.nearestKSearch(i, k, idx, d2);
+        grid.nearest_k(grid.point(static_cast<std::size_t>(i)), k, got);
+        ASSERT_EQ(static_cast<int>(got.size()), found) << "cell " << cell << " k " << k;
+        for (int j = 0; j < found; ++j) {
+          ASSERT_EQ(got[j].first, d2[j]) << "cell " << cell << " k " << k << " point " << i;
+          ASSERT_EQ(got[j].second, idx[j]) << "cell " << cell << " k " << k << " point " << i;
+        }
+      }
+    }
+  }
+  // k beyond the point count: every point; an empty grid: nothing.
+  PointGrid grid;
+  grid.build(xyz.data(), 5, 3, 0.01);
+  grid.nearest_k(grid.point(0), 9, got);
+  EXPECT_EQ(got.size(), 5u);
+  grid.build(xyz.data(), 0, 3, 0.01);
+  grid.nearest_k(Eigen::Vector3f::Zero(), 3, got);
+  EXPECT_TRUE(got.empty());
 }
 
 // selection.queries: at most that many query points, ascending, evenly spread (consecutive

@@ -13,7 +13,9 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstdlib>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -154,6 +156,67 @@ class PointGrid {
       }
     }
     return for_each_in_reach(c, reach(radius), test, own);
+  }
+
+  // The k nearest points to q (1 <= k <= the number of points) into `out` as (squared distance,
+  // index), nearest first: the squared distances of for_each_within's float arithmetic, equal
+  // distances by index. So the set and order of a FLANN k-nearest search (exact, sorted), up to
+  // points at the same float distance as the k-th. `out` is the caller's, reused: it allocates
+  // only to grow. Visits the shells of cells around q's, one Chebyshev ring at a time, until the
+  // k-th distance found lies inside the cube visited (no point outside it can be nearer), or
+  // every point once a ring would hold more cells than are occupied.
+  void nearest_k(const Eigen::Vector3f& q, int k, std::vector<std::pair<float, int>>& out) const {
+    out.clear();
+    if (n_ == 0 || k <= 0) return;
+    const std::size_t want = std::min(static_cast<std::size_t>(k), n_);
+    const Eigen::Vector3i c = coords(q);
+    auto take_cell = [&](const Eigen::Vector3i& ijk) {
+      const long cell = find_cell(ijk);
+      if (cell < 0) return;
+      for (const int* it = cell_begin(static_cast<std::uint32_t>(cell)),
+                      *end = cell_end(static_cast<std::uint32_t>(cell));
+           it != end; ++it) {
+        const float* p = xyz_ + static_cast<std::size_t>(*it) * stride_;
+        const float ex = p[0] - q.x(), ey = p[1] - q.y(), ez = p[2] - q.z();
+        out.emplace_back(ex * ex + ey * ey + ez * ez, *it);
+      }
+    };
+    for (int ring = 0;; ++ring) {
+      // Once the ring holds more cells than are occupied, every point at once is cheaper: the
+      // cost stays bounded where q is far from most points or the cells are small.
+      const double side = 2.0 * ring + 1.0;
+      if (ring > 0 && side * side * side - (side - 2.0) * (side - 2.0) * (side - 2.0) >
+                          static_cast<double>(num_cells())) {
+        out.clear();
+        for (std::size_t j = 0; j < n_; ++j) {
+          const float* p = xyz_ + j * stride_;
+          const float ex = p[0] - q.x(), ey = p[1] - q.y(), ez = p[2] - q.z();
+          out.emplace_back(ex * ex + ey * ey + ez * ez, static_cast<int>(j));
+        }
+        break;
+      }
+      // The cells at Chebyshev distance `ring` from c.
+      for (int dx = -ring; dx <= ring; ++dx) {
+        for (int dy = -ring; dy <= ring; ++dy) {
+          const bool side = std::abs(dx) == ring || std::abs(dy) == ring;
+          for (int dz = -ring; dz <= ring; dz += side ? 1 : std::max(2 * ring, 1)) {
+            take_cell(c + Eigen::Vector3i(dx, dy, dz));
+          }
+        }
+      }
+      if (out.size() == n_) break;  // every point seen
+      if (out.size() < want) continue;
+      std::nth_element(out.begin(), out.begin() + static_cast<long>(want - 1), out.end());
+      // Distance from q to the visited cube's faces; a point outside is at least that far. The
+      // margin keeps float rounding of the faces from ending the search a ring early.
+      const Eigen::Vector3f lo = cell_origin(c - Eigen::Vector3i::Constant(ring));
+      const Eigen::Vector3f hi = cell_origin(c + Eigen::Vector3i::Constant(ring + 1));
+      const float face = std::min((q - lo).minCoeff(), (hi - q).minCoeff());
+      if (face > 0.0f && out[want - 1].first < face * face * (1.0f - 1e-5f)) break;
+    }
+    std::nth_element(out.begin(), out.begin() + static_cast<long>(want - 1), out.end());
+    std::sort(out.begin(), out.begin() + static_cast<long>(want));
+    out.resize(want);
   }
 
  private:

@@ -8,11 +8,11 @@
 
 #include <Eigen/Eigenvalues>
 #include <pcl/filters/voxel_grid.h>
-#include <pcl/kdtree/kdtree_flann.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
 #include "primgrasp/point_grid.h"
+#include "primgrasp/thread_scratch.h"
 #include "primgrasp/error.h"
 
 namespace primgrasp::internal {
@@ -168,6 +168,22 @@ std::vector<int> query_points(int n, int queries) {
   return q;
 }
 
+namespace {
+
+// surface_variation's buffers, one set per thread, kept from call to call
+// (docs/architecture.md, "Buffers across frames").
+struct SurfaceVariationScratch {
+  std::vector<float> xyz;                  // the reduced points in float, the grid's input
+  std::vector<int> slot;                   // per reduced point: its query slot or -1
+  std::vector<double> lx, ly, lz, ld2;     // one query's neighbours (see below)
+  PointGrid grid;
+  ReachCandidates cand;
+  std::vector<Eigen::Vector3d> cand_d;
+  std::vector<std::pair<float, int>> knn;  // PointGrid::nearest_k's answer
+};
+
+}  // namespace
+
 SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
                                    const SelectionOptions& options) {
   SurfaceVariation out;
@@ -216,26 +232,30 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
   out.radius = radius;
   out.query = query_points(n, options.queries);
   const int nq = static_cast<int>(out.query.size());
+  // Buffers kept per thread from call to call.
+  SurfaceVariationScratch& s = thread_scratch<SurfaceVariationScratch>();
   // Per reduced point: its slot in out.sigma, or -1 when it is not a query point.
-  std::vector<int> slot(static_cast<std::size_t>(n), -1);
+  std::vector<int>& slot = s.slot;
+  slot.assign(static_cast<std::size_t>(n), -1);
   for (int j = 0; j < nq; ++j) slot[static_cast<std::size_t>(out.query[j])] = j;
   long total_found = 0;
 
   // The neighbours within the radius from a uniform grid (exactly the answers of a k-d tree's
-  // radius search, in another order, without its sorting); a k-d tree only for the N nearest,
-  // when a point has fewer than N within the radius or no radius is used.
-  std::vector<float> xyz(3 * static_cast<std::size_t>(n));
+  // radius search, in another order, without its sorting); the grid's k nearest
+  // (PointGrid::nearest_k, a k-d tree's answers in its order) when a point has fewer than N
+  // within the radius or no radius is used.
+  std::vector<float>& xyz = s.xyz;
+  xyz.resize(3 * static_cast<std::size_t>(n));
   for (int i = 0; i < n; ++i) {
     Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * static_cast<std::size_t>(i)) =
         points[i].cast<float>();
   }
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  std::vector<int> idx;
-  std::vector<float> d2;  // the k-d tree's output only; the distances are recomputed in double
   // One query's neighbours relative to it (q_j = p_j - p_i), one array per axis, and |q_j|^2:
   // the first `found` entries.
-  std::vector<double> lx, ly, lz, ld2;
+  std::vector<double>& lx = s.lx;
+  std::vector<double>& ly = s.ly;
+  std::vector<double>& lz = s.lz;
+  std::vector<double>& ld2 = s.ld2;
   int found = 0;
   auto reserve_local = [&](std::size_t size) {
     if (lx.size() < size) {
@@ -253,18 +273,29 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     ++found;
   };
   out.sigma.assign(static_cast<std::size_t>(nq), 0.0);
+  // Cells of half the radius (see below); without a radius, cells of about the expected distance
+  // to the N-th nearest on a surface of n points over the bounding box's largest face (the
+  // answers do not depend on the cell, only the time).
+  PointGrid& grid = s.grid;
+  double cell = 0.5 * radius;
+  if (!(radius > 0.0)) {
+    Eigen::Vector3f lo = Eigen::Map<const Eigen::Vector3f>(xyz.data()), hi = lo;
+    for (int i = 1; i < n; ++i) {
+      const Eigen::Map<const Eigen::Vector3f> p(xyz.data() + 3 * static_cast<std::size_t>(i));
+      lo = lo.cwiseMin(p);
+      hi = hi.cwiseMax(p);
+    }
+    Eigen::Vector3d ext = (hi - lo).cast<double>();
+    std::sort(ext.data(), ext.data() + 3);
+    cell = std::max(std::sqrt(ext[1] * ext[2] * k / (M_PI * n)), 1e-6);
+  }
+  grid.build(xyz.data(), static_cast<std::size_t>(n), 3, cell);
   // The N nearest (the query itself included, at distance 0) into the local arrays.
   auto nearest = [&](int i) {
-    if (!cloud) {
-      cloud.reset(new pcl::PointCloud<pcl::PointXYZ>);
-      cloud->resize(n);
-      for (int j = 0; j < n; ++j) (*cloud)[j].getVector3fMap() = points[j].cast<float>();
-      tree.setInputCloud(cloud);
-    }
-    const int count = tree.nearestKSearch(i, k, idx, d2);
-    reserve_local(static_cast<std::size_t>(count));
+    grid.nearest_k(grid.point(static_cast<std::size_t>(i)), k, s.knn);
+    reserve_local(s.knn.size());
     found = 0;
-    for (int j = 0; j < count; ++j) add_local(points[idx[j]] - points[i]);
+    for (const auto& [d2, j] : s.knn) add_local(points[j] - points[i]);
   };
   auto variation = [&](int i) {
     total_found += found;
@@ -316,12 +347,10 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
     // and then tested per query with the grid's own float test, in its order: the neighbour
     // sets and sums are those of one radius search per point. Cells without a query point are
     // skipped (their points are still candidates of the others).
-    PointGrid grid;
-    grid.build(xyz.data(), static_cast<std::size_t>(n), 3, 0.5 * radius);
     const int reach = grid.reach(radius);
     const float r2 = static_cast<float>(radius * radius);
-    ReachCandidates cand;
-    std::vector<Eigen::Vector3d> cand_d;  // the candidates in double
+    ReachCandidates& cand = s.cand;
+    std::vector<Eigen::Vector3d>& cand_d = s.cand_d;  // the candidates in double
     for (std::uint32_t c = 0; c < grid.num_cells(); ++c) {
       if (std::none_of(grid.cell_begin(c), grid.cell_end(c),
                        [&](int i) { return slot[static_cast<std::size_t>(i)] >= 0; })) {

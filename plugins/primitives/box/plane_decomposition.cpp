@@ -13,6 +13,7 @@
 
 #include "box_internal.h"
 #include "common/point_budget.h"
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::box {
 namespace {
@@ -24,6 +25,9 @@ class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
                    const pcl::Indices& indices, std::uint64_t seed)
       : pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, indices, false) {
     rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
+    // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
+    // hypothesis. The same constraint by reference.
+    custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
   }
 };
 
@@ -50,6 +54,15 @@ bool least_squares_plane(const std::vector<Eigen::Vector3d>& points,
   return true;
 }
 
+// decompose_planes' buffers, one set per thread, kept from call to call (docs/architecture.md,
+// "Buffers across frames").
+struct DecompositionScratch {
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  std::vector<int> budget, remaining, inliers, rest;
+  std::vector<char> sampled;
+  pcl::Indices candidates, sample_inliers;
+};
+
 }  // namespace
 
 Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOptions& options,
@@ -60,11 +73,11 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
   for (const Eigen::Vector3d& p : points) origin += p;
   origin /= static_cast<double>(n);
-  auto cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  cloud->reserve(n);
-  for (const Eigen::Vector3d& p : points) {
-    const Eigen::Vector3f q = (p - origin).cast<float>();
-    cloud->push_back(pcl::PointXYZ(q.x(), q.y(), q.z()));
+  DecompositionScratch& s = thread_scratch<DecompositionScratch>();
+  pcl::PointCloud<pcl::PointXYZ>& cloud = *s.cloud;
+  cloud.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cloud[i].getVector3fMap() = (points[i] - origin).cast<float>();
   }
 
   const std::size_t min_points = std::max<std::size_t>(
@@ -74,26 +87,30 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
 
   // The point budget: RANSAC draws and scores its planes on an even subsample of the points
   // (`sampled`); the least-squares refinement, the inliers and the counts use every point.
-  std::vector<char> sampled(n, 0);
-  for (int i : plugin_support::even_sample(n, options.max_points)) sampled[i] = 1;
+  std::vector<char>& sampled = s.sampled;
+  sampled.assign(n, 0);
+  plugin_support::even_sample(n, options.max_points, s.budget);
+  for (int i : s.budget) sampled[static_cast<std::size_t>(i)] = 1;
   const double sample_share =
       static_cast<double>(std::count(sampled.begin(), sampled.end(), 1)) / static_cast<double>(n);
-  std::vector<int> remaining(n);
+  std::vector<int>& remaining = s.remaining;
+  remaining.resize(n);
   for (std::size_t i = 0; i < n; ++i) remaining[i] = static_cast<int>(i);
 
   while (static_cast<double>(remaining.size()) >= stop_below &&
          static_cast<int>(planes.size()) < options.max_planes &&
          remaining.size() >= min_points) {
-    pcl::Indices candidates;
+    pcl::Indices& candidates = s.candidates;
+    candidates.clear();
     for (int i : remaining) {
       if (sampled[static_cast<std::size_t>(i)]) candidates.push_back(i);
     }
     if (candidates.size() < 3) break;
-    auto model = std::make_shared<SeededPlaneModel>(cloud, candidates, seed + planes.size());
+    auto model = std::make_shared<SeededPlaneModel>(s.cloud, candidates, seed + planes.size());
     pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.distance_threshold);
     ransac.setMaxIterations(options.max_iterations);
     if (!ransac.computeModel()) break;
-    pcl::Indices sample_inliers;
+    pcl::Indices& sample_inliers = s.sample_inliers;
     ransac.getInliers(sample_inliers);
     Eigen::VectorXf coefficients;
     ransac.getModelCoefficients(coefficients);
@@ -107,7 +124,7 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
     if (!(norm > 0.0) || !std::isfinite(offset)) break;
     normal /= norm;
     offset = offset / norm - normal.dot(origin);  // back to cluster coordinates
-    std::vector<int> inliers;
+    std::vector<int>& inliers = s.inliers;
     bool ok = true;
     for (int pass = 0; pass < 3 && ok; ++pass) {
       inliers.clear();
@@ -130,11 +147,11 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
     plane.offset = -plane.normal.dot(plane.centroid);
     planes.push_back(std::move(plane));
 
-    std::vector<int> rest;
-    rest.reserve(remaining.size() - inliers.size());
+    std::vector<int>& rest = s.rest;
+    rest.clear();
     std::set_difference(remaining.begin(), remaining.end(), inliers.begin(), inliers.end(),
                         std::back_inserter(rest));
-    remaining.swap(rest);
+    remaining.assign(rest.begin(), rest.end());  // not swap: each buffer keeps its capacity
   }
 
   if (planes.empty()) {

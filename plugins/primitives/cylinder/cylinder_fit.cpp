@@ -49,7 +49,17 @@ struct FitScratch {
   std::shared_ptr<pcl::PointCloud<pcl::Normal>> normals =
       std::make_shared<pcl::PointCloud<pcl::Normal>>();
   std::vector<Eigen::Vector2d> flat, use;     // circle_about_axis
-  std::vector<double> res, sorted, lhs;       // residuals, their sorted copy, the LS matrix
+  std::vector<double> res, sorted;            // residuals, their sorted copy
+  // circle_about_axis' least squares: up to kInlineRows rows in storage of that capacity (no
+  // heap, whatever the row count of the round), more in heap matrices.
+  static constexpr int kInlineRows = 2048;
+  using InlineMatrix = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::ColMajor, kInlineRows, 3>;
+  using InlineVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kInlineRows, 1>;
+  InlineMatrix inline_lhs;
+  InlineVector inline_rhs;
+  Eigen::ColPivHouseholderQR<InlineMatrix> inline_qr;
+  Eigen::MatrixXd lhs;
+  Eigen::VectorXd rhs;
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr;
 };
 FitScratch& fit_scratch() { return thread_scratch<FitScratch>(); }
@@ -335,15 +345,21 @@ bool circle_about_axis(const std::vector<Eigen::Vector3d>& pts, const std::vecto
   double radius = 0.0;
   for (int round = 0; round < 6; ++round) {
     if (use.size() < 10) return false;
-    const Eigen::Index rows = static_cast<Eigen::Index>(use.size());
-    s.lhs.resize(4 * use.size());  // the matrix (column-major), then the right-hand side
-    Eigen::Map<Eigen::MatrixXd> M(s.lhs.data(), rows, 3);
-    Eigen::Map<Eigen::VectorXd> b(s.lhs.data() + 3 * use.size(), rows);
-    for (std::size_t i = 0; i < use.size(); ++i) {
-      M.row(static_cast<Eigen::Index>(i)) << 2 * use[i].x(), 2 * use[i].y(), 1.0;
-      b(static_cast<Eigen::Index>(i)) = use[i].squaredNorm();
-    }
-    const Eigen::Vector3d x = s.qr.compute(M).solve(b);
+    // 2 c.q + (r^2 - |c|^2) = |q|^2 for every wall point q, in the least-squares sense.
+    auto solve = [&](auto& M, auto& b, auto& qr) -> Eigen::Vector3d {
+      const Eigen::Index rows = static_cast<Eigen::Index>(use.size());
+      M.resize(rows, 3);
+      b.resize(rows);
+      for (Eigen::Index i = 0; i < rows; ++i) {
+        const Eigen::Vector2d& q = use[static_cast<std::size_t>(i)];
+        M.row(i) << 2 * q.x(), 2 * q.y(), 1.0;
+        b(i) = q.squaredNorm();
+      }
+      return qr.compute(M).solve(b);
+    };
+    const Eigen::Vector3d x = use.size() <= static_cast<std::size_t>(FitScratch::kInlineRows)
+                                  ? solve(s.inline_lhs, s.inline_rhs, s.inline_qr)
+                                  : solve(s.lhs, s.rhs, s.qr);
     centre = x.head<2>();
     radius = std::sqrt(std::max(0.0, x(2) + centre.squaredNorm()));
     std::vector<double>& res = s.res;
