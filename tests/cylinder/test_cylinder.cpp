@@ -603,6 +603,21 @@ TEST(CylinderResidualsTest, ChartStartsAtItsCylinder) {
   EXPECT_NEAR(std::acos(chart.direction(tilted).normalized().dot(a0)), M_PI / 3, 1e-12);
 }
 
+// A can wider than radius_max: the free LM's radius leaves the bounds, so the refinement is the
+// axis' solve with the radius fixed at the bound: the radius is radius_max exactly, and the axis
+// still upright within the parameter tests' tolerance.
+TEST(CylinderFitBounds, RadiusStaysWithinConfiguredBounds) {
+  const auto cylinder = make_cylinder({{"radius_max", 0.045}, {"min_inlier_ratio", 0.01}});
+  const Cluster c = sample_cylinder({0.0, 0.0, 0.06}, Eigen::Vector3d::UnitZ(), 0.05, 0.12);
+  const FitResult fit = cylinder->fit(c, FitContext{});
+  ASSERT_TRUE(fit.status.ok()) << fit.status.message;
+  EXPECT_EQ(scalar_param(fit.model, "radius"), 0.045);
+  const double tilt = angle_deg(vec3_param(fit.model, "axis"), Eigen::Vector3d::UnitZ());
+  std::printf("radius %.1f mm, axis %.2f deg from the true one\n",
+              1e3 * scalar_param(fit.model, "radius"), tilt);
+  EXPECT_LE(tilt, kAxisTolDeg);
+}
+
 TEST_F(CylinderTest, SuppliedNormalsAreUsed) {
   // Exact normals from the ground truth: radial on the wall, along the axis on the caps.
   const double r = 0.034, h = 0.12;

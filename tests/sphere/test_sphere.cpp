@@ -90,15 +90,26 @@ TEST(SphereFit, DeterministicForSameSeed) {
 }
 
 TEST(SphereFit, RadiusStaysWithinConfiguredBounds) {
-  // A sphere larger than radius_max: the bounded LM may not leave [radius_min, radius_max].
-  const auto sphere = make_sphere({{"radius_max", 0.03}, {"min_inlier_ratio", 0.01}});
-  const Cluster cl = testing::sample_sphere({0, 0, 0.045}, 0.045, SampleOptions{});
-  const FitResult f = sphere->fit(cl, FitContext{});
-  if (f.status.ok()) {
-    EXPECT_LE(radius_of(f.model), 0.03 + 1e-12);
-    EXPECT_GE(radius_of(f.model), 0.01 - 1e-12);
-  } else {
-    EXPECT_FALSE(f.status.message.empty());
+  // A sphere larger than radius_max: the free LM's radius leaves [radius_min, radius_max], so the
+  // refinement is the centre's solve with the radius fixed at the bound, exactly; not clamped
+  // afterwards: the centre is the best one for that radius, so it explains more points.
+  for (const double radius_max : {0.035, 0.04}) {
+    const auto sphere =
+        make_sphere({{"radius_max", radius_max}, {"min_inlier_ratio", 0.01}});
+    const Cluster cl = testing::sample_sphere({0, 0, 0.045}, 0.045, SampleOptions{});
+    const FitResult f = sphere->fit(cl, FitContext{});
+    ASSERT_TRUE(f.status.ok()) << f.status.message;
+    EXPECT_EQ(radius_of(f.model), radius_max);
+    // Clamping the free solution instead (the true centre, radius_max) explains fewer points.
+    std::size_t clamped = 0;
+    for (const Eigen::Vector3d& p : cl.points) {
+      if (std::abs((p - Eigen::Vector3d(0, 0, 0.045)).norm() - radius_max) <= 0.005) ++clamped;
+    }
+    std::printf("radius_max %.3f: centre %.1f mm from the true one, %zu of %zu points inliers, "
+                "%zu with the radius clamped afterwards\n",
+                radius_max, 1e3 * (center_of(f.model) - Eigen::Vector3d(0, 0, 0.045)).norm(),
+                f.model.inliers.size(), cl.points.size(), clamped);
+    EXPECT_GT(f.model.inliers.size(), clamped);
   }
 }
 
