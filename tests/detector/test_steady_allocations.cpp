@@ -31,13 +31,13 @@ objects:
 )";
 
 // Beyond a copy of the output, per frame. Measured on this scene: 4283 when the test was written
-// (about 2270 inside ceres::Solve, 1380 in the surface variation's k-d tree queries); 343 since
+// (about 2270 inside ceres::Solve, 1380 in the surface variation's k-d tree queries); 326 since
 // the fits' Levenberg-Marquardt runs on ceres::TinySolver with matrices of a fixed size and the
-// surface variation's k nearest come from its grid (issue 7, docs/architecture.md). Of those 343,
+// surface variation's k nearest come from its grid (issue 7, docs/architecture.md). Of those 326,
 // about 60% in the fits (PCL's RANSAC model and sample buffers, one set per fit and per box
 // plane; the plugins' per-fit vectors; the model's parameters), the rest the detector's work
 // items and stage timings, a few vectors per cluster and the voxel reduction's VoxelGrid. The
-// bound leaves 16% for a change of those libraries and is far
+// bound leaves 23% for a change of those libraries and is far
 // below what an allocation per point, per RANSAC hypothesis or per LM iteration costs (clusters
 // of 1300 and 2300 points, up to 1000 hypotheses per RANSAC): such a regression fails it.
 constexpr std::uint64_t kBound = 400;

@@ -45,6 +45,7 @@ ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& conf
   SceneSegmentation& s = out.scene;
   auto t0 = Clock::now();
   validate(cloud);
+  s.timings.reserve(6);  // validate, support_plane, frame, clustering, outlier_removal, smoothing
   s.timings.push_back({"validate", ms_since(t0)});
 
   t0 = Clock::now();

@@ -279,6 +279,8 @@ class BoxPrimitive final : public Primitive {
 
     model.type = type_;
     model.params.clear();
+    // centroid, v0, v1, the oriented box's three, num_planes, three per plane.
+    model.params.reserve(7 + 3 * planes.size());
     model.set("centroid", b_c);
     model.set("v0", v0);
     model.set("v1", v1);
@@ -293,6 +295,9 @@ class BoxPrimitive final : public Primitive {
     }
     model.set("num_planes", std::vector<double>{static_cast<double>(planes.size())});
     std::vector<int> inliers;
+    std::size_t total = 0;
+    for (const box::Plane& plane : planes) total += plane.inliers.size();
+    inliers.reserve(total);
     for (std::size_t i = 0; i < planes.size(); ++i) {
       const std::string prefix = "plane_" + std::to_string(i) + "_";
       model.set(prefix + "centroid", planes[i].centroid);
@@ -334,6 +339,7 @@ class BoxPrimitive final : public Primitive {
     if (!s.ok()) return s;
     model.set("obb_center", obb.center);
     std::vector<double> axes;
+    axes.reserve(9);
     for (int r = 0; r < 3; ++r)
       for (int c = 0; c < 3; ++c) axes.push_back(obb.axes(r, c));
     model.set("obb_axes", axes);

@@ -674,6 +674,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   using cylinder_detail::add_param;
   PrimitiveModel& m = result.model;
   m.type = "cylinder";
+  m.params.reserve(9);
   add_param(m, "axis", c.axis);
   add_param(m, "point", c_c);
   add_param(m, "radius", std::vector<double>{c.radius});
