@@ -37,9 +37,9 @@ objects:
 // about 60% in the fits (PCL's RANSAC model and sample buffers, one set per fit and per box
 // plane; the plugins' per-fit vectors; the model's parameters), the rest the detector's work
 // items and stage timings, a few vectors per cluster and the voxel reduction's VoxelGrid. The
-// bound leaves 23% for a change of those libraries and is far
-// below what an allocation per point, per RANSAC hypothesis or per LM iteration costs (clusters
-// of 1300 and 2300 points, up to 1000 hypotheses per RANSAC): such a regression fails it.
+// bound leaves 23% for a change of those libraries and is far below what an allocation per
+// point or per RANSAC hypothesis costs (clusters of 1300 and 2300 points, up to 1000 hypotheses
+// per RANSAC): such a regression fails it.
 constexpr std::uint64_t kBound = 400;
 
 // The Detection without its measured times.
