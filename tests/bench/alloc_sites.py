@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Groups the allocation traces of PRIMGRASP_ALLOC_TRACE (tests/bench/alloc_counter.cpp) by
 call site: the innermost frame in the project's own source (core/, plugins/), with the chain of
-project frames above it. Needs a build with debug info (-g) for file:line.
+project frames above it, and in brackets the library function below it that allocated (PCL,
+CGAL, Eigen). A build with debug info (-g) gives file:line; a Release build, the function and
+its shared object.
 
   PRIMGRASP_ALLOC_TRACE=/tmp/t build/bin/primgrasp_bench --bench-detect-once=mug
   tests/bench/alloc_sites.py /tmp/t [--depth N] [--top N]
@@ -74,8 +76,13 @@ def main():
     sites = collections.Counter()
     sizes = collections.Counter()
     full = collections.Counter()
+    def own_module(mod):
+        base = os.path.basename(mod)
+        return base.startswith("libprimgrasp") or base.startswith("pg_")
+
     for size, frames in traces:
         chain = []
+        callee = None  # the innermost library function below the first project frame
         for fr in frames:
             for fn, loc in sym.get(fr, [("?", "?")]):
                 if any(s in loc for s in skip):
@@ -83,9 +90,20 @@ def main():
                 if loc.startswith(a.root) and any(o in loc for o in own):
                     short = os.path.relpath(loc.split(" ")[0], a.root)
                     chain.append("%s (%s)" % (short, fn.split("(")[0][-60:]))
+                elif own_module(fr[0]) and fn.startswith("primgrasp::"):
+                    # No full path (a Release build): the function and its shared object.
+                    name = fn.replace("(anonymous namespace)", "{anon}").split("(")[0]
+                    chain.append("%s (%s)" % (os.path.basename(fr[0]), name[-60:]))
+                elif (not chain and callee is None and
+                      "primgrasp_bench" not in fr[0] and "test_" not in os.path.basename(fr[0]) and
+                      not fn.startswith(("std::", "void std::", "__gnu", "?", "malloc",
+                                         "operator new", "operator delete"))):
+                    callee = fn.split("(")[0][:70]
             if len(chain) >= a.depth:
                 break
         key = " <- ".join(chain) if chain else "(no project frame)"
+        if chain and callee:
+            key = "[%s] %s" % (callee, key)
         if a.full and a.full in key:
             stack = []
             for fr in frames:
