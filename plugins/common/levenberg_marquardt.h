@@ -16,26 +16,51 @@ namespace primgrasp::plugin_support {
 
 // Minimises the sum of squared residuals of `f` from `x` (in place). `Residuals` is a functor in
 // TinySolver's form (Scalar = double, NUM_RESIDUALS = Eigen::Dynamic, a fixed NUM_PARAMETERS,
-// NumResiduals(), operator()(x, residuals, jacobian) with a column-major jacobian or nullptr)
-// with one more member, `double sum_of_squares(const double* x) const`.
+// NumResiduals(), operator()(x, residuals, jacobian) with a column-major jacobian or nullptr).
 //
 // Stopping, as Ceres' Solver defaults: at most 50 iterations; a step that changes the sum of
 // squares by less than 1e-6 of its value at the start (TinySolver's function tolerance is
 // absolute, so it is set here from that value); scaled gradient below 1e-10; step below 1e-8
 // relative to |x|.
 //
-// The solver is this thread's, kept from solve to solve: its matrices keep their storage while
-// NumResiduals() stays the same, so a functor that always reports the same row count solves
-// without allocating (see padded_rows). Returns false when the result is not finite.
+// The solver and the start's residuals are this thread's, kept from solve to solve: their
+// storage stays while NumResiduals() does, so a functor that always reports the same row count
+// solves without allocating (see padded_rows). Returns false when the result is not finite.
 template <class Residuals>
 bool levenberg_marquardt(const Residuals& f,
                          Eigen::Matrix<double, Residuals::NUM_PARAMETERS, 1>& x) {
-  using Solver = ceres::TinySolver<Residuals>;
-  Solver& solver = thread_scratch<Solver>();
-  solver.options.max_num_iterations = 50;
-  solver.options.function_tolerance = 1e-6 * f.sum_of_squares(x.data());
-  solver.Solve(f, &x);
+  struct Scratch {
+    ceres::TinySolver<Residuals> solver;
+    Eigen::VectorXd start_residuals;
+  };
+  Scratch& s = thread_scratch<Scratch>();
+  s.start_residuals.resize(f.NumResiduals());
+  f(x.data(), s.start_residuals.data(), nullptr);
+  s.solver.options.max_num_iterations = 50;
+  s.solver.options.function_tolerance = 1e-6 * s.start_residuals.squaredNorm();
+  s.solver.Solve(f, &x);
   return x.allFinite();
+}
+
+// Levenberg-Marquardt with the last parameter (a radius) bounded to [lo, hi], not clamped
+// afterwards: the solve of `free` from `x`; if its last parameter leaves [lo, hi], the solve of
+// the others with it fixed at the nearer bound (`make_fixed(bound)`: the functor over the
+// other parameters), from x's start: the minimum on that bound. Returns false when a result is
+// not finite.
+template <class Free, class MakeFixed>
+bool levenberg_marquardt_bounded_last(const Free& free,
+                                      Eigen::Matrix<double, Free::NUM_PARAMETERS, 1>& x,
+                                      double lo, double hi, MakeFixed&& make_fixed) {
+  constexpr int kOthers = Free::NUM_PARAMETERS - 1;
+  const Eigen::Matrix<double, kOthers, 1> start = x.template head<kOthers>();
+  if (!levenberg_marquardt(free, x)) return false;
+  const double last = x[kOthers];
+  if (last >= lo && last <= hi) return true;
+  const double bound = last < lo ? lo : hi;
+  Eigen::Matrix<double, kOthers, 1> others = start;
+  if (!levenberg_marquardt(make_fixed(bound), others)) return false;
+  x << others, bound;
+  return true;
 }
 
 // The row count of a solve over n residuals from a fit with a point budget (at most `budget`

@@ -10,8 +10,8 @@
 namespace primgrasp::testing {
 
 // Evaluates `f` at `x` (Residuals::NUM_PARAMETERS values) and expects every entry of its
-// column-major Jacobian within `tolerance` of (r(x + h) - r(x - h)) / 2h, and its
-// sum_of_squares(x) to be that of the residuals. Returns the residuals at `x`.
+// column-major Jacobian within `tolerance` of (r(x + h) - r(x - h)) / 2h. Returns the residuals
+// at `x`.
 template <class Residuals>
 std::vector<double> expect_jacobian_matches_central_differences(const Residuals& f,
                                                                 std::vector<double> x,
@@ -23,9 +23,6 @@ std::vector<double> expect_jacobian_matches_central_differences(const Residuals&
   std::vector<double> residuals(static_cast<std::size_t>(n));
   std::vector<double> jacobian(static_cast<std::size_t>(n) * p);
   EXPECT_TRUE(f(x.data(), residuals.data(), jacobian.data()));
-  double sum = 0.0;
-  for (const double r : residuals) sum += r * r;
-  EXPECT_NEAR(f.sum_of_squares(x.data()), sum, 1e-12 * (1.0 + sum));
   for (int j = 0; j < p; ++j) {
     std::vector<double> plus(static_cast<std::size_t>(n)), minus(static_cast<std::size_t>(n));
     const double keep = x[static_cast<std::size_t>(j)];

@@ -235,28 +235,22 @@ double surface_distance(const Cyl& c, const Eigen::Vector3d& p) {
 // Levenberg-Marquardt over the axis line (cylinder_residuals.h's chart around c) and the
 // radius, bounded (not clamped afterwards): the solve with the radius free; if its radius leaves
 // [radius_min, radius_max], the solve with the radius fixed at the nearer bound, from c (the
-// minimum on that bound). Every inlier's residual is Huber-robustified.
+// minimum on that bound; plugin_support::levenberg_marquardt_bounded_last). Every inlier's
+// residual is Huber-robustified.
 bool refine(const std::vector<Eigen::Vector3d>& pts, const std::vector<int>& inliers,
             const CylinderOptions& o, Cyl& c) {
   const cylinder_detail::CylinderChart chart(c.point, c.axis);
   const int rows = plugin_support::padded_rows(inliers.size(), o.max_points);
   const double huber = o.distance_threshold;
-  Eigen::Matrix<double, 5, 1> free_x;
-  free_x << 0.0, 0.0, 0.0, 0.0, std::clamp(c.radius, o.radius_min, o.radius_max);
-  using Free = cylinder_detail::CylinderResiduals<true>;
-  using Fixed = cylinder_detail::CylinderResiduals<false>;
-  bool solved =
-      plugin_support::levenberg_marquardt(Free(chart, pts, inliers, huber, rows), free_x);
-  Eigen::Vector4d x = free_x.head<4>();
-  double radius = free_x[4];
-  if (solved && (radius < o.radius_min || radius > o.radius_max)) {
-    radius = radius < o.radius_min ? o.radius_min : o.radius_max;
-    x.setZero();
-    solved = plugin_support::levenberg_marquardt(Fixed(chart, pts, inliers, huber, rows, radius),
-                                                 x);
-  }
+  Eigen::Matrix<double, 5, 1> x;
+  x << 0.0, 0.0, 0.0, 0.0, std::clamp(c.radius, o.radius_min, o.radius_max);
+  const bool solved = plugin_support::levenberg_marquardt_bounded_last(
+      cylinder_detail::CylinderResiduals<true>(chart, pts, inliers, huber, rows), x,
+      o.radius_min, o.radius_max, [&](double radius) {
+        return cylinder_detail::CylinderResiduals<false>(chart, pts, inliers, huber, rows, radius);
+      });
   if (!solved) return false;
-  Cyl out{chart.point(x.data()), chart.direction(x.data()).normalized(), radius};
+  Cyl out{chart.point(x.data()), chart.direction(x.data()).normalized(), x[4]};
   if (!out.finite()) return false;
   c = out;
   return true;

@@ -93,21 +93,6 @@ class CylinderResiduals {
     return true;
   }
 
-  double sum_of_squares(const double* x) const {
-    const Eigen::Vector3d c = chart_.point(x);
-    const Eigen::Vector3d a = chart_.direction(x).normalized();
-    const double radius = kFreeRadius ? x[4] : fixed_radius_;
-    double s = 0.0;
-    for (const int i : indices_) {
-      const Eigen::Vector3d d = points_[static_cast<std::size_t>(i)] - c;
-      double scale = 1.0;
-      const double r = plugin_support::huber_residual(
-          std::sqrt((d - d.dot(a) * a).squaredNorm() + 1e-18) - radius, huber_, &scale);
-      s += r * r;
-    }
-    return s;
-  }
-
  private:
   const CylinderChart& chart_;
   const std::vector<Eigen::Vector3d>& points_;

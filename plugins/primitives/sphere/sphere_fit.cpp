@@ -111,24 +111,20 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
   ransac.getModelCoefficients(coeff);
   // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards): the
   // solve with the radius free; if its radius leaves [radius_min, radius_max], the solve with the
-  // radius fixed at the nearer bound, from the RANSAC centre (the minimum on that bound).
+  // radius fixed at the nearer bound, from the RANSAC centre (the minimum on that bound;
+  // plugin_support::levenberg_marquardt_bounded_last).
   std::vector<int>& refined = scratch.refined;
   refined.clear();
   for (const auto k : ransac_inliers) refined.push_back(static_cast<int>(sample[k]));
   const int rows = plugin_support::padded_rows(refined.size(), o.max_points);
-  const Eigen::Vector3d start(coeff[0] + mean.x(), coeff[1] + mean.y(), coeff[2] + mean.z());
-  Eigen::Vector4d free_x;
-  free_x << start, std::clamp(static_cast<double>(coeff[3]), o.radius_min, o.radius_max);
-  bool solved =
-      plugin_support::levenberg_marquardt(SphereResiduals<true>(points, refined, rows), free_x);
-  Eigen::Vector3d center = free_x.head<3>();
-  double radius = free_x[3];
-  if (solved && (radius < o.radius_min || radius > o.radius_max)) {
-    radius = radius < o.radius_min ? o.radius_min : o.radius_max;
-    center = start;
-    solved = plugin_support::levenberg_marquardt(
-        SphereResiduals<false>(points, refined, rows, radius), center);
-  }
+  Eigen::Vector4d x;
+  x << coeff[0] + mean.x(), coeff[1] + mean.y(), coeff[2] + mean.z(),
+      std::clamp(static_cast<double>(coeff[3]), o.radius_min, o.radius_max);
+  const bool solved = plugin_support::levenberg_marquardt_bounded_last(
+      SphereResiduals<true>(points, refined, rows), x, o.radius_min, o.radius_max,
+      [&](double radius) { return SphereResiduals<false>(points, refined, rows, radius); });
+  const Eigen::Vector3d center = x.head<3>();
+  const double radius = x[3];
   if (!solved || !center.allFinite() || !std::isfinite(radius)) {
     out.status = error(Status::Code::kInternal, "sphere refinement gave a non-finite sphere");
     return out;

@@ -49,18 +49,6 @@ class SphereResiduals {
     return true;
   }
 
-  double sum_of_squares(const double* x) const {
-    const Eigen::Map<const Eigen::Vector3d> c(x);
-    const double radius = kFreeRadius ? x[3] : fixed_radius_;
-    double s = 0.0;
-    for (const int i : indices_) {
-      const double r = std::sqrt((points_[static_cast<std::size_t>(i)] - c).squaredNorm() + 1e-18) -
-                       radius;
-      s += r * r;
-    }
-    return s;
-  }
-
  private:
   const std::vector<Eigen::Vector3d>& points_;
   const std::vector<int>& indices_;
