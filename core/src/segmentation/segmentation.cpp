@@ -8,6 +8,7 @@
 #include "filtering/filtering.h"
 #include "frame/frame.h"
 #include "primgrasp/error.h"
+#include "primgrasp/thread_scratch.h"
 #include "segmentation/parallel.h"
 #include "support_plane/support_plane.h"
 
@@ -64,7 +65,10 @@ ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& conf
   s.timings.push_back({"frame", ms_since(t0)});
 
   t0 = Clock::now();
-  thread_local std::vector<int> candidates;  // reused across frames
+  struct WorkspaceScratch {
+    std::vector<int> candidates;  // reused across frames
+  };
+  std::vector<int>& candidates = thread_scratch<WorkspaceScratch>().candidates;
   workspace_points(cloud, s.camera_to_base, s.support_plane, config.workspace, candidates);
   out.raw = euclidean_clusters(cloud, candidates, config.clustering);
   s.timings.push_back({"clustering", ms_since(t0)});

@@ -91,7 +91,10 @@ std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf) {
   // Distinct indices by open addressing (slots hold idx + 1; 0 is empty).
   std::size_t capacity = 16;
   while (capacity < 2 * n) capacity <<= 1;
-  thread_local std::vector<std::uint64_t> slots;
+  struct VoxelCountScratch {
+    std::vector<std::uint64_t> slots;  // reused across calls
+  };
+  std::vector<std::uint64_t>& slots = thread_scratch<VoxelCountScratch>().slots;
   slots.assign(capacity, 0);
   std::size_t distinct = 0;
   for (std::size_t i = 0; i < n; ++i) {
