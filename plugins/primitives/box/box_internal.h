@@ -45,7 +45,14 @@ struct OrientedBox {
   Eigen::Vector3d extents = Eigen::Vector3d::Zero();   // full lengths along the rows
 };
 
-// The minimum-area rectangle enclosing `points` (CGAL::convex_hull_2, then CGAL::min_rectangle_2:
+// The vertices of the convex hull of `points`, counter-clockwise from the lexicographically
+// smallest (x, then y), no vertex repeated or collinear with its neighbours: the output of
+// CGAL::convex_hull_2, by Andrew's monotone chain with CGAL's exact orientation predicate, in
+// buffers kept per thread (CGAL's hull allocates about 35 times per call; issue 7). Fewer than
+// 3 vertices when the points are collinear.
+void convex_hull(const std::vector<Eigen::Vector2d>& points, std::vector<Eigen::Vector2d>& hull);
+
+// The minimum-area rectangle enclosing `points` (convex_hull, then CGAL::min_rectangle_2:
 // rotating calipers on the hull, exact kernel predicates): the unit direction of one of its sides
 // and its area. False when the points' hull has no area (fewer than 3 distinct points, collinear).
 bool min_area_rectangle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& direction,

@@ -12,12 +12,12 @@
 #include <Eigen/Dense>
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
-#include <CGAL/convex_hull_2.h>
 #include <CGAL/min_quadrilateral_2.h>
 #include <CGAL/optimal_bounding_box.h>
 
 #include "box_internal.h"
 #include "common/point_budget.h"
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::box {
 namespace {
@@ -58,23 +58,85 @@ void finish_box(const Eigen::Matrix3d& rows, const std::vector<Eigen::Vector3d>&
   box.center = origin + r.transpose() * mid;
 }
 
+using Epick = CGAL::Exact_predicates_inexact_constructions_kernel;
+
+// CGAL's rectangle traits, but the corners without a heap allocation each: the default traits
+// wrap every intersection of two side lines in a CGAL::Object (three allocations per corner).
+// The same intersections in the same order, with the same fallbacks, unwrapped.
+struct RectangleTraits : CGAL::Min_quadrilateral_default_traits_2<Epick> {
+  template <class OutputIterator>
+  OutputIterator copy_rectangle_vertices_2(const Rectangle_2& r, OutputIterator o) const {
+    const Direction_2 d2 = construct_direction_2_object()(construct_perpendicular_vector_2_object()(
+        construct_vector_from_direction_2_object()(r.d), CGAL::CLOCKWISE));
+    const auto corner = [this](const Point_2& p, const Direction_2& dp, const Point_2& q,
+                               const Direction_2& dq, const Point_2& fallback) {
+      const auto hit = CGAL::intersection(line(p, dp), line(q, dq));
+      const Point_2* point = hit ? boost::get<Point_2>(&*hit) : nullptr;
+      return point != nullptr ? *point : fallback;
+    };
+    *o++ = corner(r.p1, r.d, r.p2, d2, r.p1);
+    *o++ = corner(r.p3, r.d, r.p2, d2, r.p2);
+    *o++ = corner(r.p3, r.d, r.p4, d2, r.p3);
+    *o++ = corner(r.p1, r.d, r.p4, d2, r.p3);
+    return o;
+  }
+};
+
+// oriented_box's and the hull's buffers, kept per thread (docs/architecture.md, "Buffers across
+// frames").
+struct OrientedBoxScratch {
+  std::vector<int> sample;
+  std::vector<Eigen::Vector2d> projected, sorted, hull;
+  std::vector<CGAL::Exact_predicates_inexact_constructions_kernel::Point_2> cgal_hull;
+};
+
 }  // namespace
+
+void convex_hull(const std::vector<Eigen::Vector2d>& points, std::vector<Eigen::Vector2d>& hull) {
+  using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
+  std::vector<Eigen::Vector2d>& sorted = thread_scratch<OrientedBoxScratch>().sorted;
+  sorted.assign(points.begin(), points.end());
+  std::sort(sorted.begin(), sorted.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  sorted.erase(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  // Exact: CGAL's filtered orientation predicate on the (exactly represented) inputs.
+  const auto left_turn = [](const Eigen::Vector2d& p, const Eigen::Vector2d& q,
+                            const Eigen::Vector2d& r) {
+    return CGAL::orientation(Kernel::Point_2(p.x(), p.y()), Kernel::Point_2(q.x(), q.y()),
+                             Kernel::Point_2(r.x(), r.y())) == CGAL::LEFT_TURN;
+  };
+  hull.clear();
+  // Lower chain left to right, then upper chain right to left, each keeping left turns only.
+  for (const Eigen::Vector2d& p : sorted) {
+    while (hull.size() >= 2 && !left_turn(hull[hull.size() - 2], hull.back(), p)) hull.pop_back();
+    hull.push_back(p);
+  }
+  const std::size_t lower = hull.size();
+  for (std::size_t i = sorted.size(); i-- > 1;) {
+    const Eigen::Vector2d& p = sorted[i - 1];
+    while (hull.size() > lower && !left_turn(hull[hull.size() - 2], hull.back(), p)) hull.pop_back();
+    hull.push_back(p);
+  }
+  if (hull.size() > 1) hull.pop_back();  // the start again
+}
 
 bool min_area_rectangle(const std::vector<Eigen::Vector2d>& points, Eigen::Vector2d& direction,
                         double& area) {
   // Exact predicates: the hull is exactly the strictly convex, counter-clockwise polygon that
   // min_rectangle_2 requires (no collinear vertex, exactly collinear input gives < 3 vertices).
   using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
-  std::vector<Kernel::Point_2> in, hull;
-  in.reserve(points.size());
-  for (const Eigen::Vector2d& p : points) in.emplace_back(p.x(), p.y());
-  hull.reserve(in.size());
-  CGAL::convex_hull_2(in.begin(), in.end(), std::back_inserter(hull));
-  if (hull.size() < 3) return false;
+  OrientedBoxScratch& s = thread_scratch<OrientedBoxScratch>();
+  convex_hull(points, s.hull);
+  if (s.hull.size() < 3) return false;
+  std::vector<Kernel::Point_2>& hull = s.cgal_hull;
+  hull.clear();
+  for (const Eigen::Vector2d& p : s.hull) hull.emplace_back(p.x(), p.y());
   // Rotating calipers on the hull (one side of the optimum lies on a hull edge, Freeman &
   // Shapira 1975): its four corners, counter-clockwise.
   Kernel::Point_2 corner[4];
-  CGAL::min_rectangle_2(hull.begin(), hull.end(), corner);
+  RectangleTraits traits;
+  CGAL::min_rectangle_2(hull.begin(), hull.end(), corner, traits);
   const Eigen::Vector2d a(corner[1].x() - corner[0].x(), corner[1].y() - corner[0].y());
   const Eigen::Vector2d b(corner[2].x() - corner[1].x(), corner[2].y() - corner[1].y());
   area = a.norm() * b.norm();
@@ -127,7 +189,9 @@ Status cgal_oriented_box(const std::vector<Eigen::Vector3d>& search,
 
 Status oriented_box(const std::vector<Eigen::Vector3d>& points, int max_points,
                     const Eigen::Vector3d& face_normal, std::uint64_t seed, OrientedBox& box) {
-  const std::vector<int> sample = plugin_support::even_sample(points.size(), max_points);
+  OrientedBoxScratch& s = thread_scratch<OrientedBoxScratch>();
+  std::vector<int>& sample = s.sample;
+  plugin_support::even_sample(points.size(), max_points, sample);
   if (sample.size() < 4) {
     return Status::Error(Status::Code::kDegenerate, "oriented box needs at least 4 points");
   }
@@ -142,8 +206,8 @@ Status oriented_box(const std::vector<Eigen::Vector3d>& points, int max_points,
   // the two in-plane axes.
   const Eigen::Vector3d n = face_normal.normalized();
   const Eigen::Vector3d u = n.unitOrthogonal(), w = n.cross(u);
-  std::vector<Eigen::Vector2d> projected;
-  projected.reserve(sample.size());
+  std::vector<Eigen::Vector2d>& projected = s.projected;
+  projected.clear();
   for (int i : sample) {
     const Eigen::Vector3d q = points[static_cast<std::size_t>(i)] - origin;
     projected.emplace_back(u.dot(q), w.dot(q));

@@ -2,32 +2,38 @@
 #include <algorithm>
 #include <cmath>
 #include <iterator>
+#include <memory>
 #include <string>
 
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_plane.h>
 
 #include <Eigen/Eigenvalues>
 
 #include "box_internal.h"
 #include "common/point_budget.h"
+#include "common/ransac.h"
 #include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::box {
 namespace {
 
-// PCL seeds its model's sampler with a constant; this lets FitContext::seed choose it.
+// PCL's plane model, kept per thread and re-pointed at each plane's candidates (restart). PCL
+// seeds its model's sampler with a constant; this lets FitContext::seed choose it.
 class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
  public:
-  SeededPlaneModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                   const pcl::Indices& indices, std::uint64_t seed)
-      : pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, indices, false) {
-    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
+  explicit SeededPlaneModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
+      : pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, false) {
     // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
     // hypothesis. The same constraint by reference.
     custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
+  }
+  // The points at `indices` of the cloud given at construction (its contents may have changed),
+  // sampled from `seed`: the state of a model constructed anew on them.
+  void restart(const pcl::IndicesPtr& indices, std::uint64_t seed) {
+    setIndices(indices);
+    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
   }
 };
 
@@ -60,7 +66,9 @@ struct DecompositionScratch {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   std::vector<int> budget, remaining, inliers, rest;
   std::vector<char> sampled;
-  pcl::Indices candidates, sample_inliers;
+  pcl::IndicesPtr candidates = std::make_shared<pcl::Indices>();
+  SeededPlaneModel model{cloud};
+  plugin_support::Ransac<pcl::PointXYZ> ransac;
 };
 
 }  // namespace
@@ -100,20 +108,16 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
   while (static_cast<double>(remaining.size()) >= stop_below &&
          static_cast<int>(planes.size()) < options.max_planes &&
          remaining.size() >= min_points) {
-    pcl::Indices& candidates = s.candidates;
+    pcl::Indices& candidates = *s.candidates;
     candidates.clear();
     for (int i : remaining) {
       if (sampled[static_cast<std::size_t>(i)]) candidates.push_back(i);
     }
     if (candidates.size() < 3) break;
-    auto model = std::make_shared<SeededPlaneModel>(s.cloud, candidates, seed + planes.size());
-    pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, options.distance_threshold);
-    ransac.setMaxIterations(options.max_iterations);
-    if (!ransac.computeModel()) break;
-    pcl::Indices& sample_inliers = s.sample_inliers;
-    ransac.getInliers(sample_inliers);
-    Eigen::VectorXf coefficients;
-    ransac.getModelCoefficients(coefficients);
+    s.model.restart(s.candidates, seed + planes.size());
+    if (!s.ransac.compute(s.model, options.distance_threshold, options.max_iterations)) break;
+    const pcl::Indices& sample_inliers = s.ransac.inliers();
+    const Eigen::VectorXf& coefficients = s.ransac.coefficients();
     // The plane's share of the subsample, scaled to the cluster: too small, no plane.
     if (static_cast<double>(sample_inliers.size()) < sample_share * min_points) break;
     // Linear least-squares refinement (Sec. IV-B), twice: on the inliers of the RANSAC plane

@@ -14,10 +14,10 @@
 
 #include "common/levenberg_marquardt.h"
 #include "common/point_budget.h"
+#include "common/ransac.h"
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_cylinder.h>
 #include <pcl/search/kdtree.h>
 
@@ -42,7 +42,7 @@ struct FitScratch {
   PointGrid grid;                            // build_cells' grid
   std::vector<int> budget, sample_points, inliers, all, in, wall, rest, wall_axis, cap, use_cap;
   std::vector<char> is_inlier;
-  pcl::Indices usable, sample, ransac_inliers;
+  pcl::Indices usable;
   // The clouds the PCL model reads; it holds them by shared pointer only during the fit.
   std::shared_ptr<pcl::PointCloud<pcl::PointXYZ>> cloud =
       std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
@@ -77,13 +77,19 @@ FitScratch& fit_scratch() { return thread_scratch<FitScratch>(); }
 //   asks whether it does); bounded_count_keeps_ransac_decisions() checks that.
 class SeededCylinderModel : public Model {
  public:
-  SeededCylinderModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud,
-                      const pcl::Indices& indices, std::uint64_t seed, double cell)
-      : Model(cloud, indices) {
-    rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
+  explicit SeededCylinderModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
+      : Model(cloud) {
     // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
     // hypothesis. The same constraint by reference.
     custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
+  }
+
+  // The points at `indices` of the cloud given at construction (its contents may have changed),
+  // sampled from `seed`, in cells of side `cell`: the state of a model constructed anew on them.
+  // The model is kept per thread and restarted for each fit (CylinderRansac below).
+  void restart(const pcl::IndicesPtr& indices, std::uint64_t seed, double cell) {
+    setIndices(indices);
+    rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
     build_cells(cell);
   }
 
@@ -195,6 +201,7 @@ class SeededCylinderModel : public Model {
     grid.build(xyz.data(), indices.size(), 3, cell);
     by_cell_.clear();
     by_cell_.reserve(indices.size());
+    cells_.clear();
     cells_.reserve(grid.num_cells());
     for (std::uint32_t c = 0; c < grid.num_cells(); ++c) {
       Cell out{Eigen::Vector3d::Zero(), 0.0, static_cast<int>(by_cell_.size()), 0};
@@ -218,6 +225,13 @@ class SeededCylinderModel : public Model {
 
   std::vector<Cell> cells_;
   pcl::Indices by_cell_;
+};
+
+// The RANSAC of one fit, kept per thread with FitScratch (the model reads its clouds).
+struct CylinderRansac {
+  pcl::IndicesPtr sample = std::make_shared<pcl::Indices>();  // the model's indices
+  SeededCylinderModel model{fit_scratch().cloud};
+  plugin_support::Ransac<pcl::PointXYZ> ransac;
 };
 
 struct Cyl {
@@ -547,30 +561,26 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
 
   // RANSAC hypothesis with the paper's radius limits, on the point budget's even subsample of
   // the points with a normal (the model's indices; its inliers are cluster indices).
-  pcl::Indices& sample = s.sample;
+  CylinderRansac& r = thread_scratch<CylinderRansac>();
+  pcl::Indices& sample = *r.sample;
   sample.clear();
   plugin_support::even_sample(usable.size(), o.max_points, s.budget);
   for (const int k : s.budget) sample.push_back(usable[static_cast<std::size_t>(k)]);
   // Cells of twice the distance threshold: about the shell's width, a few points per cell.
-  auto model =
-      std::make_shared<SeededCylinderModel>(cloud, sample, seed, 2.0 * o.distance_threshold);
-  model->setInputNormals(normals);
-  model->setNormalDistanceWeight(o.normal_distance_weight);
-  model->setRadiusLimits(o.radius_min, o.radius_max);
-  model->bound_by_best(true);
-  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, o.distance_threshold);
-  ransac.setMaxIterations(o.max_iterations);
-  ransac.setNumberOfThreads(-1);  // sequential: deterministic
-  Eigen::VectorXf coeff;
-  pcl::Indices& ransac_inliers = s.ransac_inliers;
-  if (!ransac.computeModel()) {
+  SeededCylinderModel& model = r.model;
+  model.restart(r.sample, seed, 2.0 * o.distance_threshold);
+  model.setInputNormals(normals);
+  model.setNormalDistanceWeight(o.normal_distance_weight);
+  model.setRadiusLimits(o.radius_min, o.radius_max);
+  model.bound_by_best(true);
+  if (!r.ransac.compute(model, o.distance_threshold, o.max_iterations)) {
     result.status = error(Status::Code::kNoModel,
                           fmt("RANSAC found no cylinder with radius in [%.3f, %.3f] m",
                               o.radius_min, o.radius_max));
     return result;
   }
-  ransac.getModelCoefficients(coeff);
-  ransac.getInliers(ransac_inliers);
+  const Eigen::VectorXf& coeff = r.ransac.coefficients();
+  const pcl::Indices& ransac_inliers = r.ransac.inliers();
   Cyl c{coeff.head<3>().cast<double>(), coeff.segment<3>(3).cast<double>(),
         static_cast<double>(coeff[6])};
   if (!c.finite() || !(c.axis.norm() > 0.5) || ransac_inliers.size() < 7) {
@@ -706,9 +716,10 @@ std::unique_ptr<SeededCylinderModel> test_model(const std::vector<Eigen::Vector3
                                          static_cast<float>(normals[i].y()),
                                          static_cast<float>(normals[i].z())));
   }
-  pcl::Indices all(points.size());
-  std::iota(all.begin(), all.end(), 0);
-  auto model = std::make_unique<SeededCylinderModel>(cloud, all, 1, 2.0 * threshold);
+  auto all = std::make_shared<pcl::Indices>(points.size());
+  std::iota(all->begin(), all->end(), 0);
+  auto model = std::make_unique<SeededCylinderModel>(cloud);
+  model->restart(all, 1, 2.0 * threshold);
   model->setInputNormals(cloud_normals);
   model->setNormalDistanceWeight(normal_distance_weight);
   return model;

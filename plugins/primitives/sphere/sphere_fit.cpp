@@ -4,16 +4,17 @@
 #include <cmath>
 #include <cstdio>
 #include <memory>
+#include <numeric>
 #include <string>
 
 #include <Eigen/Eigenvalues>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
-#include <pcl/sample_consensus/ransac.h>
 #include <pcl/sample_consensus/sac_model_sphere.h>
 
 #include "common/levenberg_marquardt.h"
 #include "common/point_budget.h"
+#include "common/ransac.h"
 #include "primgrasp/thread_scratch.h"
 #include "sphere_residuals.h"
 
@@ -28,17 +29,33 @@ std::string mm(double metres) {
   return b;
 }
 
-// PCL seeds its sampler with a fixed 12345; re-seeding the protected generator honours
-// FitContext::seed (the variate generator holds it by reference).
+// PCL's sphere model, kept per thread and re-pointed at each fit's points (restart): PCL seeds
+// its sampler with a fixed 12345; re-seeding the protected generator honours FitContext::seed
+// (the variate generator holds it by reference).
 class SeededSphereModel : public pcl::SampleConsensusModelSphere<pcl::PointXYZ> {
  public:
-  SeededSphereModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud, std::uint64_t seed)
+  explicit SeededSphereModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
       : pcl::SampleConsensusModelSphere<pcl::PointXYZ>(cloud, false) {
-    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
     // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
     // hypothesis. The same constraint by reference.
     custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
   }
+  // The points at `indices` of the cloud given at construction (its contents may have changed),
+  // sampled from `seed`: the state of a model constructed anew on them.
+  void restart(const pcl::IndicesPtr& indices, std::uint64_t seed) {
+    setIndices(indices);
+    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
+  }
+};
+
+// The fit's buffers, kept per thread across fits (fit is const and may run on several threads
+// at once; docs/architecture.md, "Buffers across frames").
+struct Scratch {
+  std::vector<int> sample, kept, refined;  // refined: cluster indices of the RANSAC inliers
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  pcl::IndicesPtr all = std::make_shared<pcl::Indices>();  // 0 .. cloud size - 1
+  SeededSphereModel model{cloud};
+  plugin_support::Ransac<pcl::PointXYZ> ransac;
 };
 
 }  // namespace
@@ -84,38 +101,35 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
 
   // RANSAC hypothesis in coordinates centred on the mean, for float precision, on the point
   // budget's even subsample (sample index k is cluster point sample[k]).
-  // Buffers kept per thread across fits (fit is const and may run on several threads at once).
-  struct Scratch {
-    std::vector<int> sample, kept, refined;  // refined: cluster indices of the RANSAC inliers
-  };
   Scratch& scratch = thread_scratch<Scratch>();
   std::vector<int>& sample = scratch.sample;
   std::vector<int>& kept = scratch.kept;
   plugin_support::even_sample(points.size(), o.max_points, sample);
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->resize(sample.size());
+  pcl::PointCloud<pcl::PointXYZ>& cloud = *scratch.cloud;
+  cloud.resize(sample.size());
   for (std::size_t k = 0; k < sample.size(); ++k) {
-    (*cloud)[k].getVector3fMap() = (points[sample[k]] - mean).cast<float>();
+    cloud[k].getVector3fMap() = (points[sample[k]] - mean).cast<float>();
   }
-  auto model = std::make_shared<SeededSphereModel>(cloud, seed);
-  model->setRadiusLimits(o.radius_min, o.radius_max);
-  pcl::RandomSampleConsensus<pcl::PointXYZ> ransac(model, o.distance_threshold);
-  ransac.setMaxIterations(o.max_iterations);
-  pcl::Indices ransac_inliers;
-  Eigen::VectorXf coeff;
-  if (!ransac.computeModel() || (ransac.getInliers(ransac_inliers), ransac_inliers.size() < 4)) {
+  scratch.all->resize(sample.size());
+  std::iota(scratch.all->begin(), scratch.all->end(), 0);
+  SeededSphereModel& model = scratch.model;
+  model.restart(scratch.all, seed);
+  model.setRadiusLimits(o.radius_min, o.radius_max);
+  plugin_support::Ransac<pcl::PointXYZ>& ransac = scratch.ransac;
+  if (!ransac.compute(model, o.distance_threshold, o.max_iterations) ||
+      ransac.inliers().size() < 4) {
     out.status = error(Status::Code::kNoModel, "RANSAC found no sphere with radius in [" +
                                                    mm(o.radius_min) + ", " + mm(o.radius_max) + "]");
     return out;
   }
-  ransac.getModelCoefficients(coeff);
+  const Eigen::VectorXf& coeff = ransac.coefficients();
   // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards): the
   // solve with the radius free; if its radius leaves [radius_min, radius_max], the solve with the
   // radius fixed at the nearer bound, from the RANSAC centre (the minimum on that bound;
   // plugin_support::levenberg_marquardt_bounded_last).
   std::vector<int>& refined = scratch.refined;
   refined.clear();
-  for (const auto k : ransac_inliers) refined.push_back(static_cast<int>(sample[k]));
+  for (const auto k : ransac.inliers()) refined.push_back(static_cast<int>(sample[k]));
   const int rows = plugin_support::padded_rows(refined.size(), o.max_points);
   Eigen::Vector4d x;
   x << coeff[0] + mean.x(), coeff[1] + mean.y(), coeff[2] + mean.z(),
