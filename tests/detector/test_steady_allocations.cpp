@@ -30,17 +30,18 @@ objects:
   - {type: cylinder, radius: 0.035, height: 0.11, position: [0.1, 0.05]}
 )";
 
-// Beyond a copy of the output, per frame. Measured on this scene: 4283 when the test was written
-// (about 2270 inside ceres::Solve, 1380 in the surface variation's k-d tree queries); 326 since
-// the fits' Levenberg-Marquardt runs on ceres::TinySolver with matrices of a fixed size and the
-// surface variation's k nearest come from its grid (issue 7, docs/architecture.md). Of those 326,
-// about 60% in the fits (PCL's RANSAC model and sample buffers, one set per fit and per box
-// plane; the plugins' per-fit vectors; the model's parameters), the rest the detector's work
-// items and stage timings, a few vectors per cluster and the voxel reduction's VoxelGrid. The
-// bound leaves 23% for a change of those libraries and is far below what an allocation per
-// point or per RANSAC hypothesis costs (clusters of 1300 and 2300 points, up to 1000 hypotheses
-// per RANSAC): such a regression fails it.
-constexpr std::uint64_t kBound = 400;
+// Beyond a copy of the output, per frame. Measured on this scene, allocations per frame: 4283
+// when the test was written (about 2270 inside ceres::Solve, 1380 in the surface variation's
+// k-d tree queries); 326 once the fits' Levenberg-Marquardt ran on ceres::TinySolver and the
+// surface variation's k nearest came from its grid; 111 (a copy of the output: 26) since the
+// fits' RANSAC models and loop, the box's hull and the detector's per-frame bookkeeping are
+// kept per thread (issue 7, docs/architecture.md "Buffers across frames"). What is left: the compared fits' own models
+// (their parameters and inliers, also for the fit that loses), the stage timings' names, the
+// surface distances of the comparison, the raw clusters and the voxel reduction's PCL
+// VoxelGrid. The bound leaves 30% for a change of those libraries and is far below what an
+// allocation per point or per RANSAC hypothesis costs (clusters of 1300 and 2300 points, up to
+// 1000 hypotheses per RANSAC): such a regression fails it.
+constexpr std::uint64_t kBound = 110;
 
 // The Detection without its measured times.
 nlohmann::json comparable(const Detection& d) {

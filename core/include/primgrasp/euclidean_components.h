@@ -94,8 +94,13 @@ class EuclideanComponents {
         }
       }
     }
-    std::stable_sort(offsets_.begin(), offsets_.end(),
-                     [](const Offset& x, const Offset& y) { return x.gap2 < y.gap2; });
+    // By gap, ties in the order generated (d ascending): a stable sort's order, without its
+    // temporary buffer.
+    std::sort(offsets_.begin(), offsets_.end(), [](const Offset& x, const Offset& y) {
+      return x.gap2 < y.gap2 ||
+             (x.gap2 == y.gap2 && std::make_tuple(x.d[0], x.d[1], x.d[2]) <
+                                      std::make_tuple(y.d[0], y.d[1], y.d[2]));
+    });
     return offsets_;
   }
 

@@ -85,8 +85,11 @@ std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
     const int c = slot[static_cast<std::size_t>(labels[k])];
     if (c >= 0) clusters[static_cast<std::size_t>(c)].push_back(candidates[k]);  // sorted
   }
-  std::stable_sort(clusters.begin(), clusters.end(),
-                   [](const auto& a, const auto& b) { return a.size() > b.size(); });
+  // Largest first, ties in component order (their first candidates ascend): a stable sort's
+  // order, without its temporary buffer.
+  std::sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
+    return a.size() > b.size() || (a.size() == b.size() && a.front() < b.front());
+  });
   return clusters;
 }
 

@@ -5,6 +5,8 @@
 #include <chrono>
 #include <exception>
 #include <mutex>
+#include <string>
+#include <string_view>
 #include <utility>
 
 #include "primgrasp/error.h"
@@ -12,6 +14,7 @@
 #include "primgrasp/primitive.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
+#include "primgrasp/thread_scratch.h"
 #include "detector/task_queue.h"
 #include "segmentation/segmentation.h"
 #include "selection/selection.h"
@@ -25,14 +28,16 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-void add_time(std::vector<StageTiming>& timings, const std::string& stage, double ms) {
+// A string_view: a stage name is turned into a std::string only when it is new in `timings`
+// (a literal longer than the short-string buffer would allocate on every call).
+void add_time(std::vector<StageTiming>& timings, std::string_view stage, double ms) {
   for (StageTiming& t : timings) {
     if (t.stage == stage) {
       t.ms += ms;
       return;
     }
   }
-  timings.push_back({stage, ms});
+  timings.push_back({std::string(stage), ms});
 }
 
 const nlohmann::json& plugin_config(const DeploymentConfig& config, const std::string& name) {
@@ -51,9 +56,9 @@ struct Detector::Impl {
 
   // The candidates of selection.method compare: the band's primitive, then those whose bands
   // touch it (the bands tile [0, 1], so the neighbours end at its lo or start at its hi).
-  std::vector<int> candidates(int chosen) const {
-    std::vector<int> out{chosen};
-    if (config.selection.method != SelectionOptions::Method::kCompare) return out;
+  void candidates(int chosen, std::vector<int>& out) const {
+    out.assign(1, chosen);
+    if (config.selection.method != SelectionOptions::Method::kCompare) return;
     const Band& b = bands[static_cast<std::size_t>(chosen)].second;
     for (std::size_t i = 0; i < bands.size(); ++i) {
       if (static_cast<int>(i) == chosen) continue;
@@ -61,7 +66,6 @@ struct Detector::Impl {
         out.push_back(static_cast<int>(i));
       }
     }
-    return out;
   }
 
   // Phase B's schedule only (never its results): per primitive, the highest fit time per
@@ -181,7 +185,36 @@ struct Detector::Impl {
     add_time(timings, "grasps", ms_since(t0));
     object.primitive = std::move(fit.model);
   }
+
+  // detect()'s per-frame bookkeeping, kept per calling thread from frame to frame
+  // (docs/architecture.md, "Buffers across frames"): each frame resets what it uses, and a
+  // buffer allocates again only when a frame has more clusters, objects or points than before.
+  struct FrameScratch {
+    std::vector<Cluster> filtered;                      // per raw cluster
+    std::vector<internal::SurfaceVariation> variation;  // per raw cluster
+    std::vector<double> ms_outliers, ms_smoothing, ms_selection;
+    std::vector<std::exception_ptr> errors, object_errors;
+    std::vector<std::atomic<int>> pending;               // grown only: atomics do not move
+    std::vector<std::atomic<std::size_t>> remaining;
+    std::vector<std::size_t> order, object_of;
+    std::vector<std::vector<StageTiming>> object_timings;
+    std::vector<std::vector<int>> cands;
+    std::vector<FitContext> contexts;
+    std::vector<std::vector<FitItem>> items;
+    std::vector<double> cost_rate, rate;
+  };
 };
+
+namespace {
+
+// The first n of `slots`, which grows (never shrinks) to hold them.
+template <typename T>
+std::atomic<T>* atomic_slots(std::vector<std::atomic<T>>& slots, std::size_t n) {
+  if (slots.size() < n) slots = std::vector<std::atomic<T>>(n);
+  return slots.data();
+}
+
+}  // namespace
 
 Detector::Detector(const DeploymentConfig& config, const PluginRegistry& registry)
     : impl_(std::make_unique<Impl>()) {
@@ -230,35 +263,45 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   const bool select = !im.primitives.empty();
 
   // Per raw cluster r (A1, A2).
-  std::vector<Cluster> filtered(num_raw);
-  std::vector<internal::SurfaceVariation> variation(num_raw);
-  std::vector<double> ms_outliers(num_raw, 0.0), ms_smoothing(num_raw, 0.0),
-      ms_selection(num_raw, 0.0);
-  std::vector<std::exception_ptr> errors(num_raw);
+  Impl::FrameScratch& fs = thread_scratch<Impl::FrameScratch>();
+  std::vector<Cluster>& filtered = fs.filtered;
+  filtered.resize(num_raw);
+  std::vector<internal::SurfaceVariation>& variation = fs.variation;
+  variation.resize(num_raw);
+  std::vector<double>& ms_outliers = fs.ms_outliers;
+  std::vector<double>& ms_smoothing = fs.ms_smoothing;
+  std::vector<double>& ms_selection = fs.ms_selection;
+  ms_outliers.assign(num_raw, 0.0);
+  ms_smoothing.assign(num_raw, 0.0);
+  ms_selection.assign(num_raw, 0.0);
+  std::vector<std::exception_ptr>& errors = fs.errors;
+  errors.assign(num_raw, nullptr);
   std::atomic<bool> failed_a{false};
   // Per raw cluster: 2 until its Delta and every object id are known; the one who brings it to
   // 0 readies its object.
-  std::vector<std::atomic<int>> pending(num_raw);
-  for (auto& p : pending) p = 2;
+  std::atomic<int>* const pending = atomic_slots(fs.pending, num_raw);
+  for (std::size_t r = 0; r < num_raw; ++r) pending[r] = 2;
   std::atomic<std::size_t> a1_left{num_raw};
   // Per object k (known when every A1 is done): its raw cluster, and raw -> object.
-  std::vector<std::size_t> order;
-  std::vector<std::size_t> object_of(num_raw, 0);
-  std::vector<std::vector<StageTiming>> object_timings;
-  std::vector<std::vector<int>> cands;
-  std::vector<FitContext> contexts;
-  std::vector<std::vector<Impl::FitItem>> items;
-  std::vector<std::atomic<std::size_t>> remaining;  // per object: its fit items not yet done
-  std::vector<std::exception_ptr> object_errors;
+  std::vector<std::size_t>& order = fs.order;
+  order.clear();
+  std::vector<std::size_t>& object_of = fs.object_of;
+  object_of.assign(num_raw, 0);
+  std::vector<std::vector<StageTiming>>& object_timings = fs.object_timings;
+  std::vector<std::vector<int>>& cands = fs.cands;
+  std::vector<FitContext>& contexts = fs.contexts;
+  std::vector<std::vector<Impl::FitItem>>& items = fs.items;
+  std::atomic<std::size_t>* remaining = nullptr;  // per object: its fit items not yet done
+  std::vector<std::exception_ptr>& object_errors = fs.object_errors;
 
   // B's order (never its results): the compared alternatives (c > 0) first -- the fits that
   // tend to fail and so run a RANSAC's whole iteration budget, the longest items -- among them
   // the longest expected (the last frame's time per point of that primitive times the
   // cluster's points), then by cluster size.
-  std::vector<double> cost_rate;
+  std::vector<double>& cost_rate = fs.cost_rate;
   {
     const std::lock_guard<std::mutex> lock(im.cost_mutex);
-    cost_rate = im.ms_per_point;
+    cost_rate.assign(im.ms_per_point.begin(), im.ms_per_point.end());
   }
   cost_rate.resize(im.primitives.size(), 0.0);
 
@@ -299,8 +342,8 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     }
     object.band = im.bands[static_cast<std::size_t>(chosen)].first;
     contexts[k].seed = im.config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
-    cands[k] = im.candidates(chosen);
-    items[k].resize(cands[k].size());
+    im.candidates(chosen, cands[k]);
+    items[k].assign(cands[k].size(), Impl::FitItem{});
     remaining[k].store(cands[k].size());
     for (std::size_t c = 0; c < cands[k].size(); ++c) {
       const std::size_t prim = static_cast<std::size_t>(cands[k][c]);
@@ -319,15 +362,18 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   // The last A1: ids by filtered size (cluster_order drops the empty ones).
   auto assign_ids = [&] {
     if (failed_a) return;
-    order = internal::cluster_order(filtered);
+    internal::cluster_order(filtered, order);
     const std::size_t n = order.size();
     detection.objects.resize(n);
     object_timings.resize(n);
+    for (std::vector<StageTiming>& t : object_timings) t.clear();
     cands.resize(n);
-    contexts.resize(n);
+    for (std::vector<int>& c : cands) c.clear();
+    contexts.assign(n, FitContext{});
     items.resize(n);
-    object_errors.resize(n);
-    remaining = std::vector<std::atomic<std::size_t>>(n);
+    for (std::vector<Impl::FitItem>& i : items) i.clear();
+    object_errors.assign(n, nullptr);
+    remaining = atomic_slots(fs.remaining, n);
     for (std::size_t k = 0; k < n; ++k) {
       filtered[order[k]].id = static_cast<int>(k);
       object_of[order[k]] = k;
@@ -343,8 +389,8 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
       case Item::kFilter: {
         const std::size_t r = item.a;
         try {
-          filtered[r] = internal::filter_raw_cluster(cloud, prefix, r, im.config, ms_outliers[r],
-                                                     ms_smoothing[r]);
+          internal::filter_raw_cluster(cloud, prefix, r, im.config, filtered[r], ms_outliers[r],
+                                       ms_smoothing[r]);
         } catch (...) {
           errors[r] = std::current_exception();
           failed_a = true;
@@ -362,7 +408,7 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
         const std::size_t r = item.a;
         try {
           const auto t0 = Clock::now();
-          variation[r] = internal::surface_variation(filtered[r].points, im.config.selection);
+          internal::surface_variation(filtered[r].points, im.config.selection, variation[r]);
           ms_selection[r] = ms_since(t0);
         } catch (...) {
           errors[r] = std::current_exception();
@@ -390,23 +436,25 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);  // the one the serial order meets first
   }
-  for (const std::exception_ptr& e : object_errors) {
-    if (e) std::rethrow_exception(e);
+  const std::size_t num_objects = order.size();
+  for (std::size_t k = 0; k < num_objects; ++k) {
+    if (object_errors[k]) std::rethrow_exception(object_errors[k]);
   }
 
-  internal::SceneSegmentation scene = internal::finish_segmentation(
-      std::move(prefix), std::move(filtered), order, ms_outliers, ms_smoothing);
+  internal::SceneSegmentation& scene = prefix.scene;  // the clusters stay in `filtered`
+  internal::add_filter_timings(scene, ms_outliers, ms_smoothing);
   detection.camera_to_base = scene.camera_to_base;
   detection.frame_source = scene.frame_source;
   detection.support_plane = std::move(scene.support_plane);
   detection.timing_ms = std::move(scene.timings);
 
   // The next frame's schedule: this frame's time per point of each primitive's compared fits.
-  const std::vector<Cluster>& clusters = scene.clusters;
-  std::vector<double> rate(im.primitives.size(), 0.0);
-  for (std::size_t k = 0; k < clusters.size(); ++k) {
+  std::vector<double>& rate = fs.rate;
+  rate.assign(im.primitives.size(), 0.0);
+  for (std::size_t k = 0; k < num_objects; ++k) {
     if (cands[k].size() < 2) continue;
-    const double points = static_cast<double>(std::max<std::size_t>(1, clusters[k].points.size()));
+    const double points =
+        static_cast<double>(std::max<std::size_t>(1, filtered[order[k]].points.size()));
     for (std::size_t c = 0; c < cands[k].size(); ++c) {
       const std::size_t prim = static_cast<std::size_t>(cands[k][c]);
       rate[prim] = std::max(rate[prim], items[k][c].fit_ms / points);
@@ -420,8 +468,8 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     }
   }
   // Each object's stage times, summed in object order.
-  for (const std::vector<StageTiming>& timings : object_timings) {
-    for (const StageTiming& t : timings) add_time(detection.timing_ms, t.stage, t.ms);
+  for (std::size_t k = 0; k < num_objects; ++k) {
+    for (const StageTiming& t : object_timings[k]) add_time(detection.timing_ms, t.stage, t.ms);
   }
   detection.total_ms = ms_since(t_start);
   return detection;

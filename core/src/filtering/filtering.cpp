@@ -343,12 +343,12 @@ void fit_all(FilterScratch& s, const float* site_xyz, std::size_t num_sites,
 
 }  // namespace
 
-FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
-                               const std::vector<int>& indices,
-                               const OutlierRemovalOptions& outliers,
-                               const SmoothingOptions& smoothing,
-                               const Eigen::Vector3d& viewpoint) {
-  FilteredCluster out;
+void filter_cluster(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices,
+                    const OutlierRemovalOptions& outliers, const SmoothingOptions& smoothing,
+                    const Eigen::Vector3d& viewpoint, FilteredCluster& out) {
+  out.points.clear();
+  out.normals.clear();
+  out.indices.clear();
   FilterScratch& s = thread_scratch<FilterScratch>();
   const std::size_t n = points.size();
   s.xyz.resize(3 * n);
@@ -362,7 +362,7 @@ FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
     s.kept.resize(n);
     for (std::size_t i = 0; i < n; ++i) s.kept[i] = static_cast<int>(i);
   }
-  if (s.kept.empty()) return out;
+  if (s.kept.empty()) return;
 
   if (!smoothing.enabled) {
     out.points.reserve(s.kept.size());
@@ -371,7 +371,7 @@ FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
       out.points.push_back(points[static_cast<std::size_t>(k)]);
       out.indices.push_back(indices[static_cast<std::size_t>(k)]);
     }
-    return out;
+    return;
   }
 
   // MLS over the kept points only (the removed outliers are not neighbours either).
@@ -421,6 +421,15 @@ FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
     out.normals.push_back(nrm);
     out.indices.push_back(indices[static_cast<std::size_t>(s.kept[i])]);
   }
+}
+
+FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
+                               const std::vector<int>& indices,
+                               const OutlierRemovalOptions& outliers,
+                               const SmoothingOptions& smoothing,
+                               const Eigen::Vector3d& viewpoint) {
+  FilteredCluster out;
+  filter_cluster(points, indices, outliers, smoothing, viewpoint, out);
   return out;
 }
 

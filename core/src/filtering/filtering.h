@@ -21,6 +21,10 @@ struct FilteredCluster {
 // projects each kept point on its local polynomial surface and gives its normal, which is
 // flipped to face `viewpoint` (the sensor, same frame). MLS drops points with fewer than 3
 // neighbours and non-finite results. May return an empty cluster; never throws on data.
+// Into `out` (its buffers reused; not one of the inputs), or returned.
+void filter_cluster(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices,
+                    const OutlierRemovalOptions& outliers, const SmoothingOptions& smoothing,
+                    const Eigen::Vector3d& viewpoint, FilteredCluster& out);
 FilteredCluster filter_cluster(const std::vector<Eigen::Vector3d>& points,
                                const std::vector<int>& indices,
                                const OutlierRemovalOptions& outliers,

@@ -76,10 +76,16 @@ ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& conf
 }
 
 // Outlier removal and MLS run as two filter_cluster passes so that each stage reports its own
-// cost: the first with smoothing off (cheap), the second with outlier removal off.
-Cluster filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,
-                           const DeploymentConfig& config, double& ms_outliers,
-                           double& ms_smoothing) {
+// cost: the first with smoothing off (cheap), the second with outlier removal off. Their
+// buffers are kept per thread (docs/architecture.md, "Buffers across frames").
+void filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,
+                        const DeploymentConfig& config, Cluster& out, double& ms_outliers,
+                        double& ms_smoothing) {
+  struct Scratch {
+    std::vector<Eigen::Vector3d> pts;  // the raw cluster in the base frame
+    FilteredCluster kept, smoothed;    // after outlier removal, after MLS
+  };
+  Scratch& s = thread_scratch<Scratch>();
   const Eigen::Matrix4d& base = prefix.scene.camera_to_base;
   const Eigen::Matrix3d r = base.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = base.topRightCorner<3, 1>();
@@ -89,33 +95,58 @@ Cluster filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, s
   OutlierRemovalOptions no_outliers = config.outlier_removal;
   no_outliers.enabled = false;
   const std::vector<int>& idx = prefix.raw[k];
-  std::vector<Eigen::Vector3d> pts;
-  pts.reserve(idx.size());
+  std::vector<Eigen::Vector3d>& pts = s.pts;
+  pts.clear();
   for (int i : idx) pts.push_back(r * cloud.points[i].cast<double>() + t);
   auto t1 = Clock::now();
-  const FilteredCluster kept =
-      filter_cluster(pts, idx, config.outlier_removal, no_smoothing, viewpoint);
+  filter_cluster(pts, idx, config.outlier_removal, no_smoothing, viewpoint, s.kept);
   ms_outliers = ms_since(t1);
   t1 = Clock::now();
-  FilteredCluster f =
-      filter_cluster(kept.points, kept.indices, no_outliers, config.smoothing, viewpoint);
+  filter_cluster(s.kept.points, s.kept.indices, no_outliers, config.smoothing, viewpoint,
+                 s.smoothed);
   ms_smoothing = ms_since(t1);
+  out.id = -1;
+  out.points.assign(s.smoothed.points.begin(), s.smoothed.points.end());
+  out.normals.assign(s.smoothed.normals.begin(), s.smoothed.normals.end());
+  out.indices.assign(s.smoothed.indices.begin(), s.smoothed.indices.end());
+}
+
+Cluster filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,
+                           const DeploymentConfig& config, double& ms_outliers,
+                           double& ms_smoothing) {
   Cluster c;
-  c.points = std::move(f.points);
-  c.normals = std::move(f.normals);
-  c.indices = std::move(f.indices);
+  filter_raw_cluster(cloud, prefix, k, config, c, ms_outliers, ms_smoothing);
   return c;
+}
+
+void cluster_order(const std::vector<Cluster>& filtered, std::vector<std::size_t>& order) {
+  order.clear();
+  for (std::size_t k = 0; k < filtered.size(); ++k) {
+    if (!filtered[k].points.empty()) order.push_back(k);
+  }
+  // Ties by index, as a stable sort of the ascending indices would leave them (std::sort: no
+  // temporary buffer).
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const std::size_t na = filtered[a].points.size(), nb = filtered[b].points.size();
+    return na > nb || (na == nb && a < b);
+  });
 }
 
 std::vector<std::size_t> cluster_order(const std::vector<Cluster>& filtered) {
   std::vector<std::size_t> order;
-  for (std::size_t k = 0; k < filtered.size(); ++k) {
-    if (!filtered[k].points.empty()) order.push_back(k);
-  }
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return filtered[a].points.size() > filtered[b].points.size();
-  });
+  cluster_order(filtered, order);
   return order;
+}
+
+void add_filter_timings(SceneSegmentation& scene, const std::vector<double>& ms_outliers,
+                        const std::vector<double>& ms_smoothing) {
+  double outliers = 0.0, smoothing = 0.0;  // with threads > 1: the sum over the threads
+  for (std::size_t k = 0; k < ms_outliers.size(); ++k) {
+    outliers += ms_outliers[k];
+    smoothing += ms_smoothing[k];
+  }
+  scene.timings.push_back({"outlier_removal", outliers});
+  scene.timings.push_back({"smoothing", smoothing});
 }
 
 SceneSegmentation finish_segmentation(ScenePrefix&& prefix, std::vector<Cluster>&& filtered,
@@ -123,13 +154,7 @@ SceneSegmentation finish_segmentation(ScenePrefix&& prefix, std::vector<Cluster>
                                       const std::vector<double>& ms_outliers,
                                       const std::vector<double>& ms_smoothing) {
   SceneSegmentation s = std::move(prefix.scene);
-  double outliers = 0.0, smoothing = 0.0;  // with threads > 1: the sum over the threads
-  for (std::size_t k = 0; k < filtered.size(); ++k) {
-    outliers += ms_outliers[k];
-    smoothing += ms_smoothing[k];
-  }
-  s.timings.push_back({"outlier_removal", outliers});
-  s.timings.push_back({"smoothing", smoothing});
+  add_filter_timings(s, ms_outliers, ms_smoothing);
   s.clusters.clear();
   s.clusters.reserve(order.size());
   for (std::size_t k : order) {

@@ -39,13 +39,24 @@ ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& conf
 
 // Raw cluster k in the base frame after outlier removal and MLS (id unset; may be empty), and
 // the two stages' wall times. Independent per k: safe to call for different k concurrently.
+// Into `out` (its buffers reused), or returned.
+void filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,
+                        const DeploymentConfig& config, Cluster& out, double& ms_outliers,
+                        double& ms_smoothing);
 Cluster filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,
                            const DeploymentConfig& config, double& ms_outliers,
                            double& ms_smoothing);
 
 // The output order of the filtered clusters: the indices of the non-empty ones, by point count,
-// largest first (ties: lower index first). Their position in it is their id.
+// largest first (ties: lower index first). Their position in it is their id. Into `order`, or
+// returned.
+void cluster_order(const std::vector<Cluster>& filtered, std::vector<std::size_t>& order);
 std::vector<std::size_t> cluster_order(const std::vector<Cluster>& filtered);
+
+// Adds to `scene` the "outlier_removal" and "smoothing" timings, each summed over the raw
+// clusters in their order.
+void add_filter_timings(SceneSegmentation& scene, const std::vector<double>& ms_outliers,
+                        const std::vector<double>& ms_smoothing);
 
 // Moves the filtered clusters (one per raw cluster, `order` = cluster_order(filtered)) into
 // prefix.scene in that order with their ids, and adds the "outlier_removal" and "smoothing"

@@ -156,18 +156,23 @@ std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& p
   return reduced;
 }
 
-std::vector<int> query_points(int n, int queries) {
-  std::vector<int> q;
-  if (n <= 0) return q;
+void query_points(int n, int queries, std::vector<int>& q) {
+  q.clear();
+  if (n <= 0) return;
   if (queries <= 0 || n <= queries) {
     q.resize(static_cast<std::size_t>(n));
     for (int i = 0; i < n; ++i) q[static_cast<std::size_t>(i)] = i;
-    return q;
+    return;
   }
   q.resize(static_cast<std::size_t>(queries));
   for (int j = 0; j < queries; ++j) {
     q[static_cast<std::size_t>(j)] = static_cast<int>(static_cast<long long>(j) * n / queries);
   }
+}
+
+std::vector<int> query_points(int n, int queries) {
+  std::vector<int> q;
+  query_points(n, queries, q);
   return q;
 }
 
@@ -183,35 +188,48 @@ struct SurfaceVariationScratch {
   ReachCandidates cand;
   std::vector<Eigen::Vector3d> cand_d;
   std::vector<std::pair<float, int>> knn;  // PointGrid::nearest_k's answer
+  std::vector<Eigen::Vector3d> reduced;    // reduce_points' answer
 };
 
 }  // namespace
 
-SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
-                                   const SelectionOptions& options) {
-  SurfaceVariation out;
+void surface_variation(const std::vector<Eigen::Vector3d>& input, const SelectionOptions& options,
+                       SurfaceVariation& out) {
+  out.reduced = 0;
+  out.query.clear();
+  out.sigma.clear();
+  out.neighbors = 0;
+  out.radius = 0.0;
+  out.delta = kNaN;
+  out.flat = 0;
+  out.counted = 0;
   out.status = options_status(options);
-  if (!out.status.ok()) return out;
+  if (!out.status.ok()) return;
   const int min_points = std::max(options.min_points, 3);
   if (static_cast<int>(input.size()) < min_points) {
     out.status = Status::Error(Status::Code::kDegenerate,
                                std::to_string(input.size()) + " points, need at least " +
                                    std::to_string(min_points) + " for surface variation");
-    return out;
+    return;
   }
   for (std::size_t i = 0; i < input.size(); ++i) {
     if (!input[i].allFinite()) {
       out.status = Status::Error(Status::Code::kInvalidInput,
                                  "point " + std::to_string(i) + " is not finite");
-      return out;
+      return;
     }
   }
-  const std::vector<Eigen::Vector3d> points = reduce_points(input, options.max_points);
+  // Buffers kept per thread from call to call.
+  SurfaceVariationScratch& s = thread_scratch<SurfaceVariationScratch>();
+  // The input itself when it is within max_points (reduce_points leaves it unchanged), no copy.
+  const bool reduce = input.size() > static_cast<std::size_t>(std::max(options.max_points, 1));
+  if (reduce) s.reduced = reduce_points(input, options.max_points);
+  const std::vector<Eigen::Vector3d>& points = reduce ? s.reduced : input;
   const int n = static_cast<int>(points.size());
   if (n < 3) {  // only when all points share a voxel, i.e. max_points is tiny
     out.status = Status::Error(Status::Code::kDegenerate,
                                "reduced to " + std::to_string(n) + " points, need at least 3");
-    return out;
+    return;
   }
   // Scale-invariant neighbourhood (docs/primitives.md): a radius proportional to the cluster's
   // middle principal standard deviation (~0.58 r on a sphere's visible half, ~0.7 r across a
@@ -233,10 +251,8 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
   }
   out.reduced = n;
   out.radius = radius;
-  out.query = query_points(n, options.queries);
+  query_points(n, options.queries, out.query);
   const int nq = static_cast<int>(out.query.size());
-  // Buffers kept per thread from call to call.
-  SurfaceVariationScratch& s = thread_scratch<SurfaceVariationScratch>();
   // Per reduced point: its slot in out.sigma, or -1 when it is not a query point.
   std::vector<int>& slot = s.slot;
   slot.assign(static_cast<std::size_t>(n), -1);
@@ -393,6 +409,12 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& input,
   out.counted = counted;
   out.flat = std::min(below, counted);
   out.delta = static_cast<double>(out.flat) / counted;
+}
+
+SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& points,
+                                   const SelectionOptions& options) {
+  SurfaceVariation out;
+  surface_variation(points, options, out);
   return out;
 }
 

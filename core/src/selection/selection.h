@@ -36,7 +36,9 @@ struct SurfaceVariation {
 // Gaussian-weighted covariance (Eq. 2), its eigenvalues (Eq. 3) and sigma = l0 / (l0 + l1 + l2)
 // (Eq. 4). Then Delta (Eq. 5) over the query points whose sigma is not above the edge_quantile
 // quantile. A query point's sigma does not depend on `queries`. Never throws; a non-ok status
-// leaves delta NaN.
+// leaves delta NaN. Into `out` (its buffers reused), or returned.
+void surface_variation(const std::vector<Eigen::Vector3d>& points, const SelectionOptions& options,
+                       SurfaceVariation& out);
 SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& points,
                                    const SelectionOptions& options);
 
@@ -52,7 +54,8 @@ std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& p
 
 // The query points of `n` reduced points: every one when queries is 0 or n <= queries, else
 // the `queries` indices floor(j n / queries), j = 0 .. queries - 1 (ascending, evenly spread
-// in the reduced cluster's voxel order).
+// in the reduced cluster's voxel order). Into `q`, or returned.
+void query_points(int n, int queries, std::vector<int>& q);
 std::vector<int> query_points(int n, int queries);
 
 // exp(-t) for t in [0, 1], the Gaussian weights of Eq. (2) (their argument d^2 / h^2 never

@@ -43,7 +43,9 @@ void finish_box(const Eigen::Matrix3d& rows, const std::vector<Eigen::Vector3d>&
   }
   const Eigen::Vector3d ext = hi - lo;
   int order[3] = {0, 1, 2};
-  std::stable_sort(order, order + 3, [&](int a, int b) { return ext[a] > ext[b]; });
+  // Ties by row, as a stable sort leaves them (std::sort: no temporary buffer).
+  std::sort(order, order + 3,
+            [&](int a, int b) { return ext[a] > ext[b] || (ext[a] == ext[b] && a < b); });
   Eigen::Matrix3d r;
   r.row(0) = canonical_sign(rows.row(order[0]).transpose()).transpose();
   r.row(1) = canonical_sign(rows.row(order[1]).transpose()).transpose();

@@ -1,6 +1,7 @@
 // Cylinder fit (Sec. IV-B): RANSAC hypothesis, Levenberg-Marquardt refinement, c_c and c_h
 // (Fig. 5), upright/lateral, protrusions.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <iterator>
@@ -459,7 +460,7 @@ double arc_coverage_deg(const std::vector<Eigen::Vector3d>& pts, const std::vect
   const Eigen::Vector3d u = c.axis.unitOrthogonal();
   const Eigen::Vector3d v = c.axis.cross(u);
   constexpr int kBins = 36;
-  std::vector<int> count(kBins, 0);
+  std::array<int, kBins> count{};
   for (int i : inliers) {
     const Eigen::Vector3d d = pts[i] - c.point;
     const double phi = std::atan2(d.dot(v), d.dot(u)) + M_PI;  // [0, 2 pi]
