@@ -267,6 +267,52 @@ TEST(ScaledSelection, VoxelCountIsPclsOutputSize) {
   EXPECT_GT(compared, 100);
 }
 
+// reduce_points' centroids are pcl::VoxelGrid's output point for point and bit for bit (the same
+// float sums in the same order), on the same shapes and leaves as above, and on a cloud whose
+// voxel count would overflow PCL's int indices (PCL then returns its input).
+TEST(ScaledSelection, VoxelCentroidsArePclsOutput) {
+  SampleOptions so;
+  so.noise = 0.001;
+  const auto box = testing::sample_box({0.3, -0.2, 0.03}, testing::yaw_rotation(0.5),
+                                       {0.12, 0.08, 0.06}, so).points;
+  const auto ball = testing::sample_sphere({1.7, 2.3, 0.9}, 0.05, so).points;
+  const std::vector<Eigen::Vector3d> spread = [&] {
+    std::vector<Eigen::Vector3d> v = {{-50.0, -50.0, -50.0}, {50.0, 50.0, 50.0}};
+    v.insert(v.end(), ball.begin(), ball.begin() + 50);
+    return v;
+  }();
+  int compared = 0, merged = 0, overflowed = 0;
+  std::vector<Eigen::Vector3f> ours;
+  for (const auto* pts : {&box, &ball, &spread}) {
+    std::vector<float> xyz;
+    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+    for (const auto& p : *pts) {
+      xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                             static_cast<float>(p.z())});
+      cloud->push_back(pcl::PointXYZ(xyz[xyz.size() - 3], xyz[xyz.size() - 2], xyz.back()));
+    }
+    pcl::VoxelGrid<pcl::PointXYZ> grid;
+    grid.setInputCloud(cloud);
+    for (double leaf = 1e-4; leaf < 0.05; leaf *= 1.07) {
+      const float l = static_cast<float>(leaf);
+      grid.setLeafSize(l, l, l);
+      pcl::PointCloud<pcl::PointXYZ> out;
+      grid.filter(out);
+      internal::voxel_grid_centroids(xyz, l, ours);
+      ASSERT_EQ(ours.size(), out.size()) << "leaf " << leaf;
+      for (std::size_t i = 0; i < ours.size(); ++i) {
+        ASSERT_EQ(ours[i], out[i].getVector3fMap()) << "leaf " << leaf << ", point " << i;
+      }
+      if (out.size() < pts->size() / 2) ++merged;
+      if (pts == &spread && out.size() == pts->size()) ++overflowed;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 3 * 92);  // 92 leaves per cloud
+  EXPECT_GT(merged, 60);  // many leaves average several points per voxel
+  EXPECT_EQ(overflowed, 92);  // every leaf overflows PCL's int indices on the 100 m cloud
+}
+
 TEST(ScaledSelection, WorkIsBoundedByMaxPoints) {
   SampleOptions so;
   so.noise = 0.001;

@@ -1,3 +1,4 @@
-# PCL's component targets rather than pg::pcl: ${PCL_LIBRARIES} drags in VTK, whose VTK::mpi
-# target fails CMake's generate step here (MPI::MPI_C not found); kdtree needs no VTK.
-primgrasp_add_stage(selection SOURCES selection.cpp DEPS pcl_kdtree pcl_filters)
+# No PCL: the surface variation's neighbours come from primgrasp/point_grid.h and its voxel
+# reduction is voxel_grid_centroids (PCL VoxelGrid's output, checked against it in
+# tests/selection); boost's integer_sort is header-only.
+primgrasp_add_stage(selection SOURCES selection.cpp DEPS Boost::headers)

@@ -7,9 +7,7 @@
 #include <sstream>
 
 #include <Eigen/Eigenvalues>
-#include <pcl/filters/voxel_grid.h>
-#include <pcl/point_cloud.h>
-#include <pcl/point_types.h>
+#include <boost/sort/spreadsort/integer_sort.hpp>
 
 #include "primgrasp/point_grid.h"
 #include "primgrasp/thread_scratch.h"
@@ -114,23 +112,95 @@ std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf) {
   return distinct;
 }
 
-std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
-                                           int max_points) {
+void voxel_grid_centroids(const std::vector<float>& xyz, float leaf,
+                          std::vector<Eigen::Vector3f>& out) {
+  out.clear();
+  const std::size_t n = xyz.size() / 3;
+  if (n == 0) return;
+  // pcl::VoxelGrid<PointXYZ>::applyFilter step by step (its arithmetic, voxel_grid_count's
+  // bounds and indices), the default settings: every voxel kept, the centroid of its points.
+  Eigen::Array3f lo = Eigen::Array3f::Constant(std::numeric_limits<float>::max());
+  Eigen::Array3f hi = Eigen::Array3f::Constant(std::numeric_limits<float>::lowest());
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Map<const Eigen::Array3f> p(xyz.data() + 3 * i);
+    lo = lo.min(p);
+    hi = hi.max(p);
+  }
+  const float inv = 1.0f / leaf;
+  std::int64_t cells = 1;
+  Eigen::Array3i min_b, div_b;
+  for (int a = 0; a < 3; ++a) {
+    cells *= static_cast<std::int64_t>((hi[a] - lo[a]) * inv) + 1;
+    min_b[a] = static_cast<int>(std::floor(lo[a] * inv));
+    div_b[a] = static_cast<int>(std::floor(hi[a] * inv)) - min_b[a] + 1;
+  }
+  if (cells > static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max())) {
+    for (std::size_t i = 0; i < n; ++i) {
+      out.emplace_back(Eigen::Map<const Eigen::Vector3f>(xyz.data() + 3 * i));
+    }
+    return;  // PCL returns its input unchanged
+  }
+  const int mul_y = div_b[0], mul_z = div_b[0] * div_b[1];
+  // PCL's (voxel index, point) pairs, sorted by its call (boost's integer_sort, the same
+  // shift): the same order within a voxel, so the same float sums.
+  struct IndexPair {
+    unsigned int idx;
+    unsigned int point;
+    bool operator<(const IndexPair& o) const { return idx < o.idx; }
+  };
+  struct CentroidScratch {
+    std::vector<IndexPair> pairs;  // reused across calls
+  };
+  std::vector<IndexPair>& pairs = thread_scratch<CentroidScratch>().pairs;
+  pairs.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    const float* p = xyz.data() + 3 * i;
+    const int i0 = static_cast<int>(std::floor(p[0] * inv) - static_cast<float>(min_b[0]));
+    const int i1 = static_cast<int>(std::floor(p[1] * inv) - static_cast<float>(min_b[1]));
+    const int i2 = static_cast<int>(std::floor(p[2] * inv) - static_cast<float>(min_b[2]));
+    pairs.push_back({static_cast<unsigned int>(i0 + i1 * mul_y + i2 * mul_z),
+                     static_cast<unsigned int>(i)});
+  }
+  boost::sort::spreadsort::integer_sort(pairs.begin(), pairs.end(),
+                                        [](const IndexPair& x, unsigned offset) {
+                                          return x.idx >> offset;
+                                        });
+  for (std::size_t first = 0; first < pairs.size();) {
+    std::size_t last = first + 1;
+    while (last < pairs.size() && pairs[last].idx == pairs[first].idx) ++last;
+    Eigen::Vector3f sum = Eigen::Vector3f::Zero();  // pcl::CentroidPoint's float accumulator
+    for (std::size_t k = first; k < last; ++k) {
+      sum += Eigen::Map<const Eigen::Vector3f>(xyz.data() +
+                                               3 * static_cast<std::size_t>(pairs[k].point));
+    }
+    out.push_back(sum / static_cast<float>(last - first));
+    first = last;
+  }
+}
+
+void reduce_points(const std::vector<Eigen::Vector3d>& points, int max_points,
+                   std::vector<Eigen::Vector3d>& reduced) {
   const std::size_t cap = static_cast<std::size_t>(std::max(max_points, 1));
-  if (points.size() <= cap) return points;
-  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-  cloud->resize(points.size());
-  std::vector<float> xyz(3 * points.size());
+  if (points.size() <= cap) {
+    reduced.assign(points.begin(), points.end());
+    return;
+  }
+  struct ReduceScratch {
+    std::vector<float> xyz;
+    std::vector<Eigen::Vector3f> centroids;
+  };
+  ReduceScratch& s = thread_scratch<ReduceScratch>();
+  std::vector<float>& xyz = s.xyz;
+  xyz.resize(3 * points.size());
   Eigen::Vector3d lo = points.front(), hi = points.front();
   for (std::size_t i = 0; i < points.size(); ++i) {
-    (*cloud)[i].getVector3fMap() = points[i].cast<float>();
     Eigen::Map<Eigen::Vector3f>(xyz.data() + 3 * i) = points[i].cast<float>();
     lo = lo.cwiseMin(points[i]);
     hi = hi.cwiseMax(points[i]);
   }
   // A 2.5D surface keeps ~ area / leaf^2 voxels: start below the leaf of the bounding box's
   // largest face and grow it by sqrt(count / cap) until the count fits (a few rounds, each a
-  // count only: the VoxelGrid runs once, at the leaf found).
+  // count only: the centroids are built once, at the leaf found).
   Eigen::Vector3d ext = (hi - lo).cwiseMax(1e-6);
   std::sort(ext.data(), ext.data() + 3);
   double leaf = 0.5 * std::sqrt(ext[1] * ext[2] / static_cast<double>(cap));
@@ -141,18 +211,18 @@ std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& p
     if (count <= cap) break;
     leaf *= std::max(1.02, 1.01 * std::sqrt(static_cast<double>(count) / cap));
   }
-  pcl::VoxelGrid<pcl::PointXYZ> grid;
-  grid.setInputCloud(cloud);
-  grid.setLeafSize(static_cast<float>(used), static_cast<float>(used), static_cast<float>(used));
-  pcl::PointCloud<pcl::PointXYZ> out;
-  grid.filter(out);
+  std::vector<Eigen::Vector3f>& out = s.centroids;
+  voxel_grid_centroids(xyz, static_cast<float>(used), out);
   // Guarantee the bound even if the leaf search did not converge: an even stride.
   const std::size_t stride = (out.size() + cap - 1) / cap;
+  reduced.clear();
+  for (std::size_t i = 0; i < out.size(); i += stride) reduced.push_back(out[i].cast<double>());
+}
+
+std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
+                                           int max_points) {
   std::vector<Eigen::Vector3d> reduced;
-  reduced.reserve(cap);
-  for (std::size_t i = 0; i < out.size(); i += stride) {
-    reduced.push_back(out[i].getVector3fMap().cast<double>());
-  }
+  reduce_points(points, max_points, reduced);
   return reduced;
 }
 
@@ -223,7 +293,7 @@ void surface_variation(const std::vector<Eigen::Vector3d>& input, const Selectio
   SurfaceVariationScratch& s = thread_scratch<SurfaceVariationScratch>();
   // The input itself when it is within max_points (reduce_points leaves it unchanged), no copy.
   const bool reduce = input.size() > static_cast<std::size_t>(std::max(options.max_points, 1));
-  if (reduce) s.reduced = reduce_points(input, options.max_points);
+  if (reduce) reduce_points(input, options.max_points, s.reduced);
   const std::vector<Eigen::Vector3d>& points = reduce ? s.reduced : input;
   const int n = static_cast<int>(points.size());
   if (n < 3) {  // only when all points share a voxel, i.e. max_points is tiny

@@ -27,8 +27,9 @@ struct SurfaceVariation {
   int counted = 0;             // M: query points counted (upper quartile of sigma left out)
 };
 
-// The cluster is first voxel-reduced to at most options.max_points points (PCL VoxelGrid, leaf
-// grown until it fits; unchanged when already small enough). Query points: at most
+// The cluster is first voxel-reduced to at most options.max_points points (PCL VoxelGrid's
+// centroids, voxel_grid_centroids; leaf grown until it fits; unchanged when already small
+// enough). Query points: at most
 // options.queries of the reduced points, evenly spread in their order (query_points). Per query
 // point: its N neighbours among all the reduced points (the point itself included) -- those
 // within radius_factor times the cluster's middle principal standard deviation, or the
@@ -47,8 +48,18 @@ SurfaceVariation surface_variation(const std::vector<Eigen::Vector3d>& points,
 // without building the centroids. Lets reduce_points search the leaf with counts alone.
 std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf);
 
+// pcl::VoxelGrid<PointXYZ>'s output for these points with cubic `leaf` (default settings), point
+// for point and bit for bit: the centroid of each occupied voxel, in its order. Into `out`
+// (reused); no PCL object, so nothing is allocated once the buffers have grown (a VoxelGrid
+// and its clouds cost about 14 heap allocations per call).
+void voxel_grid_centroids(const std::vector<float>& xyz, float leaf,
+                          std::vector<Eigen::Vector3f>& out);
+
 // The voxel reduction used by surface_variation: at most max_points points (max_points >= 1),
-// deterministic, the input unchanged when it has no more than max_points points.
+// deterministic, the input unchanged when it has no more than max_points points. Into
+// `reduced`, or returned.
+void reduce_points(const std::vector<Eigen::Vector3d>& points, int max_points,
+                   std::vector<Eigen::Vector3d>& reduced);
 std::vector<Eigen::Vector3d> reduce_points(const std::vector<Eigen::Vector3d>& points,
                                            int max_points);
 
