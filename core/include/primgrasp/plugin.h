@@ -32,7 +32,9 @@ class IntentScorer;
 //    Primitive::surface_distances (selection by comparing fits).
 // 3: FitContext::for_comparison and Primitive::complete (a compared fit is completed only
 //    when it wins).
-inline constexpr std::uint32_t kPluginAbiVersion = 3;
+// 4: Primitive::fit_into and Primitive::surface_distances_into (results written over the
+//    caller's kept buffers).
+inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2, kIntentScorer = 3 };
 // "primitive", "robot", "intent_scorer"

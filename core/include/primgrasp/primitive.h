@@ -64,6 +64,21 @@ class PRIMGRASP_EXPORT Primitive {
   // nothing and returns ok: for a plugin that leaves nothing out.
   virtual Status complete(PrimitiveModel& model, const Cluster& cluster,
                           const FitContext& context) const;
+
+  // Buffers kept across frames (issue 7: no allocation per frame beyond the output). The
+  // detector keeps one FitResult per compared fit and one distance vector per thread from frame
+  // to frame, and calls these instead of fit() and surface_distances():
+  // - fit_into: fit(cluster, context)'s result written into `out` over whatever it held (an
+  //   earlier result of this or another primitive, or nothing), equal to fit()'s in every field
+  //   (the conformance kit checks it, also after a failed fit), reusing out's strings and
+  //   vectors where the plugin writes in place (plugins/common/param_writer.h). The default
+  //   assigns fit()'s result.
+  // - surface_distances_into: surface_distances(model, points) into `out`, its buffer reused.
+  //   The default assigns surface_distances()'s result.
+  virtual void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const;
+  virtual void surface_distances_into(const PrimitiveModel& model,
+                                      const std::vector<Eigen::Vector3d>& points,
+                                      std::vector<double>& out) const;
 };
 
 }  // namespace primgrasp

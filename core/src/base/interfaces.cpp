@@ -22,4 +22,15 @@ std::vector<double> Primitive::surface_distances(const PrimitiveModel&,
   return {};
 }
 
+// A plugin that does not write in place: its results, assigned.
+void Primitive::fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const {
+  out = fit(cluster, context);
+}
+
+void Primitive::surface_distances_into(const PrimitiveModel& model,
+                                       const std::vector<Eigen::Vector3d>& points,
+                                       std::vector<double>& out) const {
+  out = surface_distances(model, points);
+}
+
 }  // namespace primgrasp

@@ -44,16 +44,17 @@ namespace {
 // Kept per thread across frames.
 struct ClusteringScratch {
   std::vector<float> xyz;
-  std::vector<int> sizes;
+  std::vector<int> sizes, kept, slot;
   EuclideanComponents components;
 };
 }  // namespace
 
-std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
-                                                 const std::vector<int>& candidates,
-                                                 const ClusteringOptions& options) {
-  std::vector<std::vector<int>> clusters;
-  if (candidates.empty()) return clusters;
+void euclidean_clusters(const PointCloud& cloud, const std::vector<int>& candidates,
+                        const ClusteringOptions& options, std::vector<std::vector<int>>& clusters) {
+  if (candidates.empty()) {
+    clusters.clear();
+    return;
+  }
   // Same components as pcl::EuclideanClusterExtraction (primgrasp/euclidean_components.h),
   // without one kd-tree radius search per point.
   ClusteringScratch& s = thread_scratch<ClusteringScratch>();
@@ -67,29 +68,42 @@ std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
         cloud.points[static_cast<std::size_t>(candidates[k])];
   }
   const int count = components.compute(xyz.data(), n, 3, options.tolerance);
-  // Components in the order of their first candidate (PCL's seed order), sizes filtered: the
-  // sizes first, so that only the kept ones are stored, each allocated once.
+  // Components in the order of their first candidate (PCL's seed order), sizes filtered; the
+  // kept ones ranked by size, largest first, ties in that order; then each filled into its
+  // rank's entry (its vector reused), so nothing is moved or sorted afterwards.
   const std::vector<int>& labels = components.labels();
   sizes.assign(static_cast<std::size_t>(count), 0);
   for (std::size_t k = 0; k < n; ++k) ++sizes[static_cast<std::size_t>(labels[k])];
-  std::vector<int>& slot = sizes;  // per component: its position in `clusters`, or -1
-  for (int& size : slot) {
-    if (size >= options.min_points && size <= options.max_points) {
-      clusters.emplace_back().reserve(static_cast<std::size_t>(size));
-      size = static_cast<int>(clusters.size()) - 1;
-    } else {
-      size = -1;
-    }
+  std::vector<int>& kept = s.kept;
+  kept.clear();
+  for (int c = 0; c < count; ++c) {
+    const int size = sizes[static_cast<std::size_t>(c)];
+    if (size >= options.min_points && size <= options.max_points) kept.push_back(c);
+  }
+  std::sort(kept.begin(), kept.end(), [&](int a, int b) {
+    const int na = sizes[static_cast<std::size_t>(a)], nb = sizes[static_cast<std::size_t>(b)];
+    return na > nb || (na == nb && a < b);
+  });
+  clusters.resize(kept.size());
+  std::vector<int>& slot = s.slot;  // per component: its rank in `clusters`, or -1
+  slot.assign(static_cast<std::size_t>(count), -1);
+  for (std::size_t r = 0; r < kept.size(); ++r) {
+    const int c = kept[r];
+    slot[static_cast<std::size_t>(c)] = static_cast<int>(r);
+    clusters[r].clear();
+    clusters[r].reserve(static_cast<std::size_t>(sizes[static_cast<std::size_t>(c)]));
   }
   for (std::size_t k = 0; k < n; ++k) {
-    const int c = slot[static_cast<std::size_t>(labels[k])];
-    if (c >= 0) clusters[static_cast<std::size_t>(c)].push_back(candidates[k]);  // sorted
+    const int r = slot[static_cast<std::size_t>(labels[k])];
+    if (r >= 0) clusters[static_cast<std::size_t>(r)].push_back(candidates[k]);  // sorted
   }
-  // Largest first, ties in component order (their first candidates ascend): a stable sort's
-  // order, without its temporary buffer.
-  std::sort(clusters.begin(), clusters.end(), [](const auto& a, const auto& b) {
-    return a.size() > b.size() || (a.size() == b.size() && a.front() < b.front());
-  });
+}
+
+std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
+                                                 const std::vector<int>& candidates,
+                                                 const ClusteringOptions& options) {
+  std::vector<std::vector<int>> clusters;
+  euclidean_clusters(cloud, candidates, options, clusters);
   return clusters;
 }
 

@@ -24,7 +24,10 @@ void workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_
                       std::vector<int>& out);
 
 // Euclidean clusters of cloud[candidates] (pcl::EuclideanClusterExtraction), each a sorted
-// list of input indices; ordered by decreasing size.
+// list of input indices; ordered by decreasing size (ties: in the order of their first
+// candidate). Into `clusters` (each entry's vector reused), or returned.
+void euclidean_clusters(const PointCloud& cloud, const std::vector<int>& candidates,
+                        const ClusteringOptions& options, std::vector<std::vector<int>>& clusters);
 std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
                                                  const std::vector<int>& candidates,
                                                  const ClusteringOptions& options);

@@ -85,6 +85,13 @@ struct Detector::Impl {
     bool takes_part = true;   // compare: false when the primitive gives no distances
     double fit_ms = 0.0, compare_ms = 0.0;
     std::exception_ptr error;  // rethrown in phase C where the serial loop would have met it
+    // All but `fit`, which Primitive::fit_into writes over (kept from frame to frame).
+    void reset() {
+      explained = -1.0;
+      takes_part = true;
+      fit_ms = compare_ms = 0.0;
+      error = nullptr;
+    }
   };
 
   // selection.method compare (docs/primitives.md): fit each candidate on the whole cluster
@@ -98,12 +105,16 @@ struct Detector::Impl {
       FitContext ctx = context;
       ctx.for_comparison = compared;
       auto t0 = Clock::now();
-      item.fit = primitive.fit(cluster, ctx);
+      primitive.fit_into(cluster, ctx, item.fit);  // over the slot's earlier fit, its buffers
       item.fit_ms = ms_since(t0);
       if (!compared) return;
       t0 = Clock::now();
       if (item.fit.status.ok()) {
-        const std::vector<double> d = primitive.surface_distances(item.fit.model, cluster.points);
+        struct Distances {
+          std::vector<double> d;  // this thread's, kept from fit to fit
+        };
+        std::vector<double>& d = thread_scratch<Distances>().d;
+        primitive.surface_distances_into(item.fit.model, cluster.points, d);
         if (d.size() != cluster.points.size()) {  // does not take part
           item.takes_part = false;
         } else {
@@ -129,6 +140,7 @@ struct Detector::Impl {
              std::vector<StageTiming>& timings) const {
     int best = 0;
     double best_explained = -1.0;
+    object.explained.reserve(cands.size());
     for (std::size_t c = 0; c < cands.size(); ++c) {
       FitItem& item = items[c];
       if (item.error) std::rethrow_exception(item.error);
@@ -190,6 +202,7 @@ struct Detector::Impl {
   // (docs/architecture.md, "Buffers across frames"): each frame resets what it uses, and a
   // buffer allocates again only when a frame has more clusters, objects or points than before.
   struct FrameScratch {
+    internal::ScenePrefix prefix;                       // the raw clusters' vectors reused
     std::vector<Cluster> filtered;                      // per raw cluster
     std::vector<internal::SurfaceVariation> variation;  // per raw cluster
     std::vector<double> ms_outliers, ms_smoothing, ms_selection;
@@ -258,12 +271,13 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   detection.input.width = cloud.width;
   detection.input.height = cloud.height;
 
-  internal::ScenePrefix prefix = internal::segment_prefix(cloud, im.config);
+  Impl::FrameScratch& fs = thread_scratch<Impl::FrameScratch>();
+  internal::ScenePrefix& prefix = fs.prefix;
+  internal::segment_prefix(cloud, im.config, prefix);
   const std::size_t num_raw = prefix.raw.size();
   const bool select = !im.primitives.empty();
 
   // Per raw cluster r (A1, A2).
-  Impl::FrameScratch& fs = thread_scratch<Impl::FrameScratch>();
   std::vector<Cluster>& filtered = fs.filtered;
   filtered.resize(num_raw);
   std::vector<internal::SurfaceVariation>& variation = fs.variation;
@@ -343,7 +357,9 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     object.band = im.bands[static_cast<std::size_t>(chosen)].first;
     contexts[k].seed = im.config.support_plane.seed + static_cast<std::uint64_t>(cluster.id);
     im.candidates(chosen, cands[k]);
-    items[k].assign(cands[k].size(), Impl::FitItem{});
+    // Each slot's fit is written over by fit_into, its buffers reused; the rest starts anew.
+    items[k].resize(cands[k].size());
+    for (Impl::FitItem& item : items[k]) item.reset();
     remaining[k].store(cands[k].size());
     for (std::size_t c = 0; c < cands[k].size(); ++c) {
       const std::size_t prim = static_cast<std::size_t>(cands[k][c]);
@@ -371,7 +387,6 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     for (std::vector<int>& c : cands) c.clear();
     contexts.assign(n, FitContext{});
     items.resize(n);
-    for (std::vector<Impl::FitItem>& i : items) i.clear();
     object_errors.assign(n, nullptr);
     remaining = atomic_slots(fs.remaining, n);
     for (std::size_t k = 0; k < n; ++k) {

@@ -41,12 +41,14 @@ void validate(const PointCloud& cloud) {
 
 }  // namespace
 
-ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config) {
-  ScenePrefix out;
+void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config, ScenePrefix& out) {
+  out.scene = SceneSegmentation{};  // what the last frame left (its parts moved to the output)
   SceneSegmentation& s = out.scene;
   auto t0 = Clock::now();
   validate(cloud);
-  s.timings.reserve(6);  // validate, support_plane, frame, clustering, outlier_removal, smoothing
+  // validate, support_plane, frame, clustering, outlier_removal, smoothing, and the detector's
+  // per-object stages after them (selection, selection_compare, grasps, a fit_* per primitive)
+  s.timings.reserve(16);
   s.timings.push_back({"validate", ms_since(t0)});
 
   t0 = Clock::now();
@@ -70,8 +72,13 @@ ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& conf
   };
   std::vector<int>& candidates = thread_scratch<WorkspaceScratch>().candidates;
   workspace_points(cloud, s.camera_to_base, s.support_plane, config.workspace, candidates);
-  out.raw = euclidean_clusters(cloud, candidates, config.clustering);
+  euclidean_clusters(cloud, candidates, config.clustering, out.raw);
   s.timings.push_back({"clustering", ms_since(t0)});
+}
+
+ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config) {
+  ScenePrefix out;
+  segment_prefix(cloud, config, out);
   return out;
 }
 

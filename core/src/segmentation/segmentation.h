@@ -35,6 +35,8 @@ struct ScenePrefix {
   SceneSegmentation scene;
   std::vector<std::vector<int>> raw;  // the clusters' input indices, before filtering
 };
+// Into `out` (its raw clusters' vectors reused; the scene made anew), or returned.
+void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config, ScenePrefix& out);
 ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config);
 
 // Raw cluster k in the base frame after outlier removal and MLS (id unset; may be empty), and

@@ -2,13 +2,17 @@
 #include "box.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <cmath>
 #include <limits>
 #include <string>
+#include <string_view>
 
 #include <Eigen/Eigenvalues>
 
 #include "box_internal.h"
+#include "primgrasp/thread_scratch.h"
+#include "common/param_writer.h"
 #include "common/point_budget.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
@@ -152,7 +156,15 @@ class BoxPrimitive final : public Primitive {
   // turned 10-20 degrees off the faces, measured on the mOSD box scenes.)
   std::vector<double> surface_distances(const PrimitiveModel& model,
                                         const std::vector<Eigen::Vector3d>& points) const override {
-    auto vec3 = [&](const std::string& name, Eigen::Vector3d& v) {
+    std::vector<double> d;
+    surface_distances_into(model, points, d);
+    return d;
+  }
+  void surface_distances_into(const PrimitiveModel& model,
+                              const std::vector<Eigen::Vector3d>& points,
+                              std::vector<double>& d) const override {
+    d.clear();
+    auto vec3 = [&](std::string_view name, Eigen::Vector3d& v) {
       for (const NamedParam& p : model.params) {
         if (p.name == name && p.values.size() == 3) {
           v = Eigen::Vector3d(p.values[0], p.values[1], p.values[2]);
@@ -162,7 +174,7 @@ class BoxPrimitive final : public Primitive {
       return false;
     };
     Eigen::Vector3d n0, n1;
-    if (points.empty() || !vec3("plane_0_normal", n0)) return {};
+    if (points.empty() || !vec3("plane_0_normal", n0)) return;
     n0.normalize();
     Eigen::Vector3d second;
     if (vec3("plane_1_normal", second) || vec3("v1", second)) {
@@ -182,19 +194,27 @@ class BoxPrimitive final : public Primitive {
       hi = hi.cwiseMax(q);
     }
     const Eigen::Vector3d center = 0.5 * (lo + hi), half = 0.5 * (hi - lo);
-    std::vector<double> d;
     d.reserve(points.size());
     for (const Eigen::Vector3d& p : points) {
       const Eigen::Vector3d out = (axes * p - center).cwiseAbs() - half;  // > 0: outside
       d.push_back(out.maxCoeff() <= 0.0 ? -out.maxCoeff() : out.cwiseMax(0.0).norm());
     }
-    return d;
   }
 
   FitResult fit(const Cluster& cluster, const FitContext& context) const override {
     FitResult result;
-    result.status = fit_into(cluster, context, result.model);
+    fit_into(cluster, context, result);
     return result;
+  }
+
+  // Over an earlier result: its parameters' strings and vectors, its inliers and this thread's
+  // planes reused (Primitive::fit_into).
+  void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
+    out.model.type = type_;
+    out.model.inliers.clear();
+    out.model.rmse = kNaN;
+    out.status = fit_model(cluster, context, out.model);
+    if (!out.status.ok()) out.model.params.clear();  // a failed fit has no parameters
   }
 
   // The oriented box a compared fit left out, in the place fit() puts it (after v1).
@@ -217,8 +237,10 @@ class BoxPrimitive final : public Primitive {
       }
     }
     PrimitiveModel obb;
-    const Status s = set_oriented_box(obb, cluster, face, context);
+    plugin_support::ParamWriter obb_params(obb, 3);
+    const Status s = put_oriented_box(obb_params, cluster, face, context);
     if (!s.ok()) return s;
+    obb_params.finish();
     auto at = model.params.begin();
     while (at != model.params.end() && at->name != "v1") ++at;
     model.params.insert(at + 1, obb.params.begin(), obb.params.end());
@@ -226,8 +248,10 @@ class BoxPrimitive final : public Primitive {
   }
 
  private:
-  Status fit_into(const Cluster& cluster, const FitContext& context,
-                  PrimitiveModel& model) const {
+  // The fit's steps into `model` (type, inliers and rmse already reset), the parameters
+  // written in place.
+  Status fit_model(const Cluster& cluster, const FitContext& context,
+                   PrimitiveModel& model) const {
     const std::vector<Eigen::Vector3d>& pts = cluster.points;
     const std::size_t n = pts.size();
     if (n < 10) {
@@ -261,7 +285,10 @@ class BoxPrimitive final : public Primitive {
     const Eigen::Vector3d v0 = canonical(eig.eigenvectors().col(0));
     const Eigen::Vector3d v1 = canonical(eig.eigenvectors().col(1));
 
-    std::vector<box::Plane> planes;
+    struct Scratch {
+      std::vector<box::Plane> planes;  // kept per thread (docs/architecture.md)
+    };
+    std::vector<box::Plane>& planes = thread_scratch<Scratch>().planes;
     Status s = box::decompose_planes(pts, options_, context.seed, planes);
     if (!s.ok()) return s;
     // Outward normals: a box is convex, so the rest of it lies behind each visible face, and
@@ -277,35 +304,38 @@ class BoxPrimitive final : public Primitive {
       }
     }
 
-    model.type = type_;
-    model.params.clear();
     // centroid, v0, v1, the oriented box's three, num_planes, three per plane.
-    model.params.reserve(7 + 3 * planes.size());
-    model.set("centroid", b_c);
-    model.set("v0", v0);
-    model.set("v1", v1);
+    plugin_support::ParamWriter params(model, 7 + 3 * planes.size());
+    params.put("centroid", b_c);
+    params.put("v0", v0);
+    params.put("v1", v1);
     // The oriented box: left to complete() when the model is only compared
     // (FitContext::for_comparison), since only a winner needs it.
     if (!context.for_comparison) {
       const box::Plane* face = &planes.front();  // the most inliers, the first of equals
       for (const box::Plane& plane : planes)
         if (plane.inliers.size() > face->inliers.size()) face = &plane;
-      s = set_oriented_box(model, cluster, face->normal, context);
+      s = put_oriented_box(params, cluster, face->normal, context);
       if (!s.ok()) return s;
     }
-    model.set("num_planes", std::vector<double>{static_cast<double>(planes.size())});
-    std::vector<int> inliers;
+    params.put("num_planes", {static_cast<double>(planes.size())});
+    std::vector<int>& inliers = model.inliers;
     std::size_t total = 0;
     for (const box::Plane& plane : planes) total += plane.inliers.size();
     inliers.reserve(total);
     for (std::size_t i = 0; i < planes.size(); ++i) {
-      const std::string prefix = "plane_" + std::to_string(i) + "_";
-      model.set(prefix + "centroid", planes[i].centroid);
-      model.set(prefix + "normal", planes[i].normal);
-      model.set(prefix + "points",
-                std::vector<double>{static_cast<double>(planes[i].inliers.size())});
+      char name[32];  // plane_<i>_centroid, _normal, _points (no string built per frame)
+      const int len = std::snprintf(name, sizeof name, "plane_%zu_", i);
+      const auto put = [&](const char* suffix, auto&&... values) {
+        std::snprintf(name + len, sizeof name - static_cast<std::size_t>(len), "%s", suffix);
+        params.put(name, values...);
+      };
+      put("centroid", planes[i].centroid);
+      put("normal", planes[i].normal);
+      put("points", std::initializer_list<double>{static_cast<double>(planes[i].inliers.size())});
       inliers.insert(inliers.end(), planes[i].inliers.begin(), planes[i].inliers.end());
     }
+    params.finish();
     std::sort(inliers.begin(), inliers.end());
     // RMSE: each plane inlier to its nearest plane.
     double sum = 0.0;
@@ -318,7 +348,6 @@ class BoxPrimitive final : public Primitive {
       sum += best * best;
     }
     model.rmse = std::sqrt(sum / static_cast<double>(inliers.size()));
-    model.inliers = std::move(inliers);
     for (const NamedParam& p : model.params) {
       for (double x : p.values) {
         if (!std::isfinite(x)) {
@@ -331,19 +360,16 @@ class BoxPrimitive final : public Primitive {
 
   // The smallest box with a face on the largest plane, its rotation found on the point budget's
   // subsample, its extents over every point.
-  Status set_oriented_box(PrimitiveModel& model, const Cluster& cluster,
+  Status put_oriented_box(plugin_support::ParamWriter& params, const Cluster& cluster,
                           const Eigen::Vector3d& face_normal, const FitContext& context) const {
     box::OrientedBox obb;
     const Status s = box::oriented_box(cluster.points, options_.max_points, face_normal,
                                        context.seed, obb);
     if (!s.ok()) return s;
-    model.set("obb_center", obb.center);
-    std::vector<double> axes;
-    axes.reserve(9);
-    for (int r = 0; r < 3; ++r)
-      for (int c = 0; c < 3; ++c) axes.push_back(obb.axes(r, c));
-    model.set("obb_axes", axes);
-    model.set("obb_extents", obb.extents);
+    params.put("obb_center", obb.center);
+    const Eigen::Matrix<double, 3, 3, Eigen::RowMajor> axes = obb.axes;  // rows in order
+    params.put("obb_axes", axes.data(), axes.data() + 9);
+    params.put("obb_extents", obb.extents);
     for (const double x : obb.extents) {
       if (!std::isfinite(x)) return Status::Error(Status::Code::kInternal, "non-finite box extents");
     }

@@ -38,6 +38,8 @@ struct Plane {
 // or the planes leave rho*N points or more unexplained.
 Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOptions& options,
                         std::uint64_t seed, std::vector<Plane>& planes);
+// (`planes`: written over the entries it holds, their inlier vectors reused, then cut to the
+// planes found.)
 
 struct OrientedBox {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();

@@ -75,7 +75,9 @@ struct DecompositionScratch {
 
 Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOptions& options,
                         std::uint64_t seed, std::vector<Plane>& planes) {
-  planes.clear();
+  // Written over the entries `planes` already holds (their inlier vectors kept), then cut to
+  // the count found.
+  std::size_t found = 0;
   const std::size_t n = points.size();
   // Work relative to the centroid: float coordinates then keep sub-micrometre precision.
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();
@@ -106,7 +108,7 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
   for (std::size_t i = 0; i < n; ++i) remaining[i] = static_cast<int>(i);
 
   while (static_cast<double>(remaining.size()) >= stop_below &&
-         static_cast<int>(planes.size()) < options.max_planes &&
+         static_cast<int>(found) < options.max_planes &&
          remaining.size() >= min_points) {
     pcl::Indices& candidates = *s.candidates;
     candidates.clear();
@@ -114,7 +116,7 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
       if (sampled[static_cast<std::size_t>(i)]) candidates.push_back(i);
     }
     if (candidates.size() < 3) break;
-    s.model.restart(s.candidates, seed + planes.size());
+    s.model.restart(s.candidates, seed + found);
     if (!s.ransac.compute(s.model, options.distance_threshold, options.max_iterations)) break;
     const pcl::Indices& sample_inliers = s.ransac.inliers();
     const Eigen::VectorXf& coefficients = s.ransac.coefficients();
@@ -143,13 +145,14 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
     }
     if (!ok || inliers.size() < min_points) break;
 
-    Plane plane;
+    if (found == planes.size()) planes.emplace_back();
+    Plane& plane = planes[found++];
     plane.normal = normal;
-    plane.inliers = inliers;  // ascending: `remaining` is
+    plane.inliers.assign(inliers.begin(), inliers.end());  // ascending: `remaining` is
+    plane.centroid = Eigen::Vector3d::Zero();
     for (int i : plane.inliers) plane.centroid += points[static_cast<std::size_t>(i)];
     plane.centroid /= static_cast<double>(plane.inliers.size());
     plane.offset = -plane.normal.dot(plane.centroid);
-    planes.push_back(std::move(plane));
 
     std::vector<int>& rest = s.rest;
     rest.clear();
@@ -158,6 +161,7 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
     remaining.assign(rest.begin(), rest.end());  // not swap: each buffer keeps its capacity
   }
 
+  planes.resize(found);
   if (planes.empty()) {
     return Status::Error(Status::Code::kNoModel,
                          "no plane with at least " + std::to_string(min_points) + " of " +

@@ -127,22 +127,32 @@ class CylinderPrimitive final : public Primitive {
   FitResult fit(const Cluster& cluster, const FitContext& context) const override {
     return fit_cylinder(cluster, options_, context.seed);
   }
+  void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
+    fit_cylinder(cluster, options_, context.seed, out);
+  }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
   // The distance to the closed cylinder of the model (Fig. 5): radius c_r around the axis
   // through c_c, caps at c_c -/+ c_h / 2 along it -- so a visible lid counts, a handle does not.
   std::vector<double> surface_distances(const PrimitiveModel& model,
                                         const std::vector<Eigen::Vector3d>& points) const override {
+    std::vector<double> d;
+    surface_distances_into(model, points, d);
+    return d;
+  }
+  void surface_distances_into(const PrimitiveModel& model,
+                              const std::vector<Eigen::Vector3d>& points,
+                              std::vector<double>& d) const override {
     using namespace cylinder_detail;
+    d.clear();
     const Eigen::Vector3d axis = vec3_param(model, "axis");
     const Eigen::Vector3d c_c = vec3_param(model, "point");
     const double radius = scalar_param(model, "radius");
     const double half = 0.5 * scalar_param(model, "height");
     if (!(axis.allFinite() && axis.norm() > 0.5 && c_c.allFinite() && radius > 0.0 &&
           half >= 0.0)) {
-      return {};
+      return;
     }
     const Eigen::Vector3d a = axis.normalized();
-    std::vector<double> d;
     d.reserve(points.size());
     for (const Eigen::Vector3d& p : points) {
       const double t = (p - c_c).dot(a);
@@ -154,7 +164,6 @@ class CylinderPrimitive final : public Primitive {
         d.push_back(std::hypot(std::max(out_r, 0.0), std::max(out_t, 0.0)));
       }
     }
-    return d;
   }
 
  private:

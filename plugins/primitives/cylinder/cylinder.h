@@ -68,7 +68,11 @@ nlohmann::json cylinder_defaults(const nlohmann::json& config = nlohmann::json::
 // typed value or one the schema cannot rule out (radius_min >= radius_max, ...).
 CylinderOptions cylinder_options(const nlohmann::json& config);
 
-// The fit of Primitive::fit (contract in primgrasp/primitive.h), exposed for tests.
+// The fit of Primitive::fit (contract in primgrasp/primitive.h), exposed for tests. Into
+// `result` over an earlier result (Primitive::fit_into; the same result, its buffers reused), or
+// returned.
+void fit_cylinder(const Cluster& cluster, const CylinderOptions& options, std::uint64_t seed,
+                  FitResult& result);
 FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& options,
                        std::uint64_t seed);
 

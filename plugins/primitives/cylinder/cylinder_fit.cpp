@@ -14,6 +14,7 @@
 #include <Eigen/QR>
 
 #include "common/levenberg_marquardt.h"
+#include "common/param_writer.h"
 #include "common/point_budget.h"
 #include "common/ransac.h"
 #include <pcl/features/normal_3d.h>
@@ -482,25 +483,29 @@ std::string fmt(const char* f, double a, double b = 0.0) {
 
 }  // namespace
 
-FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::uint64_t seed) {
-  FitResult result;
+namespace {
+
+// fit_cylinder's steps into `result` (type, inliers and rmse already reset), the parameters
+// written only on success.
+void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t seed,
+               FitResult& result) {
   const std::vector<Eigen::Vector3d>& pts = cluster.points;
   const std::size_t n = pts.size();
   if (n == 0) {
     result.status = error(Status::Code::kInvalidInput, "empty cluster");
-    return result;
+    return;
   }
   for (const Eigen::Vector3d& p : pts) {
     if (!p.allFinite()) {
       result.status = error(Status::Code::kInvalidInput, "cluster has a non-finite point");
-      return result;
+      return;
     }
   }
   if (n < static_cast<std::size_t>(kMinPoints)) {
     result.status = error(Status::Code::kDegenerate,
                           std::to_string(n) + " points, need at least " +
                               std::to_string(kMinPoints));
-    return result;
+    return;
   }
 
   // Collinear points span no surface: the second principal extent is below the noise level.
@@ -515,7 +520,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     result.status = error(Status::Code::kDegenerate,
                           fmt("points are collinear (second extent %.4f m, need > %.4f m)",
                               std::sqrt(std::max(ev[1], 0.0)), 0.5 * o.distance_threshold));
-    return result;
+    return;
   }
 
   FitScratch& s = fit_scratch();
@@ -557,7 +562,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     result.status = error(Status::Code::kDegenerate,
                           std::to_string(usable.size()) + " points with a normal, need at least " +
                               std::to_string(kMinPoints));
-    return result;
+    return;
   }
 
   // RANSAC hypothesis with the paper's radius limits, on the point budget's even subsample of
@@ -578,7 +583,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     result.status = error(Status::Code::kNoModel,
                           fmt("RANSAC found no cylinder with radius in [%.3f, %.3f] m",
                               o.radius_min, o.radius_max));
-    return result;
+    return;
   }
   const Eigen::VectorXf& coeff = r.ransac.coefficients();
   const pcl::Indices& ransac_inliers = r.ransac.inliers();
@@ -586,7 +591,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
         static_cast<double>(coeff[6])};
   if (!c.finite() || !(c.axis.norm() > 0.5) || ransac_inliers.size() < 7) {
     result.status = error(Status::Code::kNoModel, "RANSAC returned no usable cylinder");
-    return result;
+    return;
   }
   c.axis.normalize();
 
@@ -599,7 +604,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   for (int round = 0; round < 2; ++round) {
     if (!refine(pts, inliers, o, c)) {
       result.status = error(Status::Code::kInternal, "Levenberg-Marquardt refinement failed");
-      return result;
+      return;
     }
     collect_inliers(pts, *normals, c, o.distance_threshold, sample_points, inliers);
     if (inliers.size() < 7) break;
@@ -634,7 +639,7 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
     return Status::Ok();
   };
   result.status = accept(c, inliers);
-  if (!result.status.ok()) return result;
+  if (!result.status.ok()) return;
   // The other hypotheses only improve the description of a cylinder the plugin accepted; they
   // never accept a cluster it rejected (a box's two faces hold a large circle, and the box's own
   // solid is not always the better description). Kept only if accepted too.
@@ -676,29 +681,45 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   const cylinder_detail::Protrusion protrusion = cylinder_detail::find_protrusion(
       pts, is_inlier, c_c, c.axis, c.radius, t_min - t_mean, t_max - t_mean, o.protrusion);
 
-  using cylinder_detail::add_param;
   PrimitiveModel& m = result.model;
-  m.type = "cylinder";
-  m.params.reserve(9);
-  add_param(m, "axis", c.axis);
-  add_param(m, "point", c_c);
-  add_param(m, "radius", std::vector<double>{c.radius});
-  add_param(m, "height", std::vector<double>{c_h});
-  add_param(m, "centroid", centroid);
-  add_param(m, "upright", std::vector<double>{upright ? 1.0 : 0.0});
-  add_param(m, "protrusion", std::vector<double>{protrusion.found ? 1.0 : 0.0});
-  add_param(m, "protrusion_direction", protrusion.direction);
-  add_param(m, "protrusion_points",
-            std::vector<double>(protrusion.points.begin(), protrusion.points.end()));
-  m.inliers.assign(inliers.begin(), inliers.end());
-  m.rmse = rmse;
   if (!(c_c.allFinite() && std::isfinite(c_h) && std::isfinite(rmse))) {
     result.status = error(Status::Code::kInternal, "non-finite model");
-    return result;
+    return;
   }
+  // In place over an earlier model's entries (Primitive::fit_into), in the documented order.
+  plugin_support::ParamWriter params(m, 9);
+  params.put("axis", c.axis);
+  params.put("point", c_c);
+  params.put("radius", {c.radius});
+  params.put("height", {c_h});
+  params.put("centroid", centroid);
+  params.put("upright", {upright ? 1.0 : 0.0});
+  params.put("protrusion", {protrusion.found ? 1.0 : 0.0});
+  params.put("protrusion_direction", protrusion.direction);
+  params.put("protrusion_points", protrusion.points.begin(), protrusion.points.end());
+  params.finish();
+  m.inliers.assign(inliers.begin(), inliers.end());
+  m.rmse = rmse;
   result.status = Status::Ok();
+}
+
+}  // namespace
+
+void fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::uint64_t seed,
+                  FitResult& result) {
+  result.model.type = "cylinder";
+  result.model.inliers.clear();
+  result.model.rmse = kNaN;
+  fit_steps(cluster, o, seed, result);
+  if (!result.status.ok()) result.model.params.clear();  // as a failed fit returns it
+}
+
+FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::uint64_t seed) {
+  FitResult result;
+  fit_cylinder(cluster, o, seed, result);
   return result;
 }
+
 
 namespace cylinder_detail {
 

@@ -48,6 +48,7 @@ std::vector<Grasp> cylinder_grasps(const PrimitiveModel& model, const CylinderOp
   const bool wide = c_r > omega / 2;  // Side and Top are not feasible (Sec. IV-B-2)
 
   std::vector<GraspRequest> requests;
+  requests.reserve(2);  // at most two per cylinder (Table III)
   if (!upright) {
     // Top grasp (lateral): g_p = c_c + c_r z, g_{1,2} = g'_p -/+ Omega/2 c_perp.
     // c_perp = axis x z is horizontal and orthogonal to the axis; a lateral axis is at least

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -15,19 +16,19 @@
 
 namespace primgrasp::cylinder_detail {
 
-inline const std::vector<double>* find_param(const PrimitiveModel& m, const std::string& name) {
+inline const std::vector<double>* find_param(const PrimitiveModel& m, std::string_view name) {
   for (const NamedParam& p : m.params) {
     if (p.name == name) return &p.values;
   }
   return nullptr;
 }
 
-inline double scalar_param(const PrimitiveModel& m, const std::string& name) {
+inline double scalar_param(const PrimitiveModel& m, std::string_view name) {
   const std::vector<double>* v = find_param(m, name);
   return (v != nullptr && v->size() == 1) ? (*v)[0] : kNaN;
 }
 
-inline Eigen::Vector3d vec3_param(const PrimitiveModel& m, const std::string& name) {
+inline Eigen::Vector3d vec3_param(const PrimitiveModel& m, std::string_view name) {
   const std::vector<double>* v = find_param(m, name);
   if (v == nullptr || v->size() != 3) return Eigen::Vector3d::Constant(kNaN);
   return {(*v)[0], (*v)[1], (*v)[2]};

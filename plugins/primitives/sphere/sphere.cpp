@@ -115,18 +115,26 @@ class Sphere final : public Primitive {
   FitResult fit(const Cluster& cluster, const FitContext& context) const override {
     return sphere_detail::fit_sphere(cluster.points, options_, context.seed);
   }
+  void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
+    sphere_detail::fit_sphere(cluster.points, options_, context.seed, out);
+  }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
   // | |p - s_c| - s_r |: the distance to the sphere's surface.
   std::vector<double> surface_distances(const PrimitiveModel& model,
                                         const std::vector<Eigen::Vector3d>& points) const override {
+    std::vector<double> d;
+    surface_distances_into(model, points, d);
+    return d;
+  }
+  void surface_distances_into(const PrimitiveModel& model,
+                              const std::vector<Eigen::Vector3d>& points,
+                              std::vector<double>& d) const override {
+    d.clear();
     const std::vector<double>* c = param(model, "center");
     const std::vector<double>* r = param(model, "radius");
-    if (c == nullptr || c->size() != 3 || r == nullptr || r->size() != 1) return {};
+    if (c == nullptr || c->size() != 3 || r == nullptr || r->size() != 1) return;
     const Eigen::Vector3d center((*c)[0], (*c)[1], (*c)[2]);
-    std::vector<double> d;
-    d.reserve(points.size());
     for (const Eigen::Vector3d& p : points) d.push_back(std::abs((p - center).norm() - (*r)[0]));
-    return d;
   }
 
  private:

@@ -13,6 +13,7 @@
 #include <pcl/sample_consensus/sac_model_sphere.h>
 
 #include "common/levenberg_marquardt.h"
+#include "common/param_writer.h"
 #include "common/point_budget.h"
 #include "common/ransac.h"
 #include "primgrasp/thread_scratch.h"
@@ -60,21 +61,23 @@ struct Scratch {
 
 }  // namespace
 
-FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& o,
-                     std::uint64_t seed) {
-  FitResult out;
-  out.model.type = "sphere";
+namespace {
+
+// fit_sphere's steps into `out` (type, inliers and rmse already reset), the parameters written
+// only on success.
+void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& o,
+               std::uint64_t seed, FitResult& out) {
   const int n = static_cast<int>(points.size());
   if (n < kMinPoints) {
     out.status = error(Status::Code::kDegenerate, std::to_string(n) + " points, need at least " +
                                                       std::to_string(kMinPoints));
-    return out;
+    return;
   }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
     if (!points[i].allFinite()) {
       out.status = error(Status::Code::kInvalidInput, "point " + std::to_string(i) + " is not finite");
-      return out;
+      return;
     }
     mean += points[i];
   }
@@ -92,11 +95,11 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
   constexpr double kMinSpread = 1e-5;
   if (ev[1] < kMinSpread) {
     out.status = error(Status::Code::kDegenerate, "points are collinear (or coincident); a sphere needs a surface");
-    return out;
+    return;
   }
   if (ev[0] < kMinSpread) {
     out.status = error(Status::Code::kDegenerate, "points are coplanar; a sphere needs depth");
-    return out;
+    return;
   }
 
   // RANSAC hypothesis in coordinates centred on the mean, for float precision, on the point
@@ -120,7 +123,7 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
       ransac.inliers().size() < 4) {
     out.status = error(Status::Code::kNoModel, "RANSAC found no sphere with radius in [" +
                                                    mm(o.radius_min) + ", " + mm(o.radius_max) + "]");
-    return out;
+    return;
   }
   const Eigen::VectorXf& coeff = ransac.coefficients();
   // Levenberg-Marquardt on the RANSAC inliers, radius bounded (not clamped afterwards): the
@@ -141,7 +144,7 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
   const double radius = x[3];
   if (!solved || !center.allFinite() || !std::isfinite(radius)) {
     out.status = error(Status::Code::kInternal, "sphere refinement gave a non-finite sphere");
-    return out;
+    return;
   }
 
   // Inliers of the refined sphere over the whole cluster, and their RMSE.
@@ -162,13 +165,34 @@ FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFit
                   100.0 * ratio, mm(o.distance_threshold).c_str(), mm(radius).c_str(),
                   100.0 * o.min_inlier_ratio);
     out.status = error(Status::Code::kNoModel, b);
-    return out;
+    return;
   }
-  // Direct, not PrimitiveModel::set: the core does not export it (types.h).
-  out.model.params = {{"center", {center.x(), center.y(), center.z()}}, {"radius", {radius}}};
+  // Written in place (not PrimitiveModel::set: the core does not export it, types.h).
+  plugin_support::ParamWriter params(out.model, 2);
+  params.put("center", center);
+  params.put("radius", {radius});
+  params.finish();
   out.model.rmse = std::sqrt(sq / out.model.inliers.size());
   out.status = Status::Ok();
+}
+
+}  // namespace
+
+void fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& o,
+                std::uint64_t seed, FitResult& out) {
+  out.model.type = "sphere";
+  out.model.inliers.clear();
+  out.model.rmse = kNaN;
+  fit_steps(points, o, seed, out);
+  if (!out.status.ok()) out.model.params.clear();  // as a failed fit returns it
+}
+
+FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& o,
+                     std::uint64_t seed) {
+  FitResult out;
+  fit_sphere(points, o, seed, out);
   return out;
 }
+
 
 }  // namespace primgrasp::sphere_detail

@@ -173,6 +173,45 @@ inline std::string fingerprint(const FitResult& r, const std::vector<Grasp>& gra
 
 inline std::string fingerprint(const Grasp& g) { return fingerprint(FitResult{}, {g}); }
 
+// The first field in which two fit results differ, bit for bit (a failed fit's model included),
+// or "" when they are the same.
+inline std::string fit_difference(const FitResult& a, const FitResult& b) {
+  if (a.status.code != b.status.code || a.status.message != b.status.message) {
+    return "status `" + a.status.message + "` vs `" + b.status.message + "`";
+  }
+  if (a.model.type != b.model.type) return "type `" + a.model.type + "` vs `" + b.model.type + "`";
+  if (a.model.params.size() != b.model.params.size()) {
+    return std::to_string(a.model.params.size()) + " params vs " +
+           std::to_string(b.model.params.size());
+  }
+  for (std::size_t i = 0; i < a.model.params.size(); ++i) {
+    const NamedParam& x = a.model.params[i];
+    const NamedParam& y = b.model.params[i];
+    bool same = x.name == y.name && x.values.size() == y.values.size();
+    for (std::size_t k = 0; same && k < x.values.size(); ++k) {
+      same = hex(x.values[k]) == hex(y.values[k]);
+    }
+    if (!same) return "param " + std::to_string(i) + " `" + x.name + "` vs `" + y.name + "`";
+  }
+  if (a.model.inliers != b.model.inliers) return "inliers";
+  if (hex(a.model.rmse) != hex(b.model.rmse)) return "rmse";
+  return "";
+}
+
+// A result no fit makes: status, type, parameters, inliers and rmse that fit_into must all
+// write over.
+inline FitResult stale_fit_result() {
+  FitResult r;
+  r.status = Status::Error(Status::Code::kNoModel, "a stale result from an earlier fit");
+  r.model.type = "stale";
+  for (int i = 0; i < 12; ++i) {
+    r.model.params.push_back({"stale_parameter_" + std::to_string(i), {1.0, 2.0, 3.0, 4.0}});
+  }
+  r.model.inliers = {0, 1, 2, 3, 4, 5, 6, 7};
+  r.model.rmse = 1.0;
+  return r;
+}
+
 inline double bbox_distance(const Eigen::Vector3d& p, const Cluster& c) {
   if (c.points.empty()) return std::numeric_limits<double>::infinity();
   Eigen::Vector3d lo = c.points.front(), hi = c.points.front();
@@ -551,7 +590,9 @@ inline Outcome run_primitive(const Primitive& p, const RobotAdapter& robot, cons
 
 // A good sample: the fit is ok and valid; the band is 0 <= lo < hi <= 1; at least one grasp
 // (unless expect_grasps is false), labels unique, each grasp valid (check_grasp) and with g_p
-// within tolerances.grasp_distance of the cluster's bounding box.
+// within tolerances.grasp_distance of the cluster's bounding box. A compared fit completed
+// equals the plain fit; fit_into over a stale result and over its own equals fit(), and
+// surface_distances_into equals surface_distances().
 inline CheckResult check_sample(const Primitive& p, const RobotAdapter& robot, const Cluster& c,
                                 const PluginCase& pc) {
   CheckResult r;
@@ -598,6 +639,26 @@ inline CheckResult check_sample(const Primitive& p, const RobotAdapter& robot, c
     }
   } catch (const std::exception& e) {
     r.fail(std::string("for_comparison / complete() threw: ") + e.what());
+  }
+  // fit_into over a stale result, and over its own result, equals fit(); surface_distances_into
+  // over a stale vector equals surface_distances().
+  try {
+    FitResult into = detail::stale_fit_result();
+    for (int pass = 0; pass < 2; ++pass) {
+      p.fit_into(c, FitContext{pc.seed}, into);
+      const std::string diff = detail::fit_difference(into, o.fit);
+      if (!diff.empty()) {
+        r.fail(std::string("fit_into over ") + (pass == 0 ? "a stale" : "its own") +
+               " result differs from fit(): " + diff);
+      }
+    }
+    std::vector<double> d = {-1.0, -2.0, -3.0};
+    p.surface_distances_into(o.fit.model, c.points, d);
+    if (d != p.surface_distances(o.fit.model, c.points)) {
+      r.fail("surface_distances_into over a stale vector differs from surface_distances()");
+    }
+  } catch (const std::exception& e) {
+    r.fail(std::string("fit_into / surface_distances_into threw: ") + e.what());
   }
   // Fit comparison (optional): one finite distance >= 0 per point, the inliers near the surface.
   const std::vector<double> dist = p.surface_distances(o.fit.model, c.points);
@@ -674,7 +735,8 @@ inline std::vector<DegenerateCase> degenerate_cases() {
 
 // Degenerate clusters (empty, 3 points, collinear, coplanar, NaN-containing points): the fit
 // never throws and returns a non-ok status with a message. For a case in `may_fit` an ok fit
-// is allowed if its model and grasps are valid.
+// is allowed if its model and grasps are valid. Either way fit_into over a stale result gives
+// fit()'s result, field for field.
 inline CheckResult check_degenerate(const Primitive& p, const RobotAdapter& robot,
                                     std::uint64_t seed,
                                     const std::vector<std::string>& may_fit = {},
@@ -692,6 +754,17 @@ inline CheckResult check_degenerate(const Primitive& p, const RobotAdapter& robo
       r.fail(d.name + ": fit returned ok, expected a non-ok status");
     } else if (o.fit.status.message.empty()) {
       r.fail(d.name + ": non-ok status without a message");
+    }
+    // A failed fit over a stale result leaves nothing of it (fit_into equals fit()).
+    if (o.error.empty()) {
+      try {
+        FitResult into = detail::stale_fit_result();
+        p.fit_into(d.cluster, FitContext{seed}, into);
+        const std::string diff = detail::fit_difference(into, o.fit);
+        if (!diff.empty()) r.fail(d.name + ": fit_into over a stale result: " + diff);
+      } catch (const std::exception& e) {
+        r.fail(d.name + ": fit_into threw: " + e.what());
+      }
     }
   }
   return r;

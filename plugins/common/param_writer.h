@@ -1,0 +1,53 @@
+// Writing a model's parameters over an earlier model's (Primitive::fit_into): each parameter in
+// the fit's fixed order goes into the entry already at its position, whose name string and value
+// vector keep their storage, so a fit that writes the same parameters every frame allocates
+// nothing for them. Include only from a plugin's .cpp.
+#pragma once
+
+#include <cstddef>
+#include <initializer_list>
+#include <string_view>
+
+#include <Eigen/Core>
+
+#include "primgrasp/types.h"
+
+namespace primgrasp::plugin_support {
+
+class ParamWriter {
+ public:
+  // Writes model.params from its first entry; finish() drops the entries left over.
+  // `expected`: how many the fit writes, reserved at once (a new model's vector then does not
+  // grow entry by entry).
+  explicit ParamWriter(PrimitiveModel& model, std::size_t expected = 0) : params_(model.params) {
+    params_.reserve(expected);
+  }
+
+  void put(std::string_view name, std::initializer_list<double> values) {
+    next(name).values.assign(values.begin(), values.end());
+  }
+  void put(std::string_view name, const Eigen::Vector3d& v) { put(name, {v.x(), v.y(), v.z()}); }
+  template <typename Iterator>
+  void put(std::string_view name, Iterator first, Iterator last) {
+    next(name).values.assign(first, last);
+  }
+
+  // The parameters written so far are the model's; returns their count.
+  std::size_t finish() {
+    params_.resize(count_);
+    return count_;
+  }
+
+ private:
+  NamedParam& next(std::string_view name) {
+    if (count_ == params_.size()) params_.emplace_back();
+    NamedParam& p = params_[count_++];
+    p.name.assign(name.data(), name.size());
+    return p;
+  }
+
+  std::vector<NamedParam>& params_;
+  std::size_t count_ = 0;
+};
+
+}  // namespace primgrasp::plugin_support
