@@ -33,15 +33,14 @@ objects:
 // Beyond a copy of the output, per frame. Measured on this scene, allocations per frame: 4283
 // when the test was written (about 2270 inside ceres::Solve, 1380 in the surface variation's
 // k-d tree queries); 326 once the fits' Levenberg-Marquardt ran on ceres::TinySolver and the
-// surface variation's k nearest came from its grid; 111 (a copy of the output: 26) since the
-// fits' RANSAC models and loop, the box's hull and the detector's per-frame bookkeeping are
-// kept per thread (issue 7, docs/architecture.md "Buffers across frames"). What is left: the compared fits' own models
-// (their parameters and inliers, also for the fit that loses), the stage timings' names, the
-// surface distances of the comparison, the raw clusters and the voxel reduction's PCL
-// VoxelGrid. The bound leaves 30% for a change of those libraries and is far below what an
-// allocation per point or per RANSAC hypothesis costs (clusters of 1300 and 2300 points, up to
-// 1000 hypotheses per RANSAC): such a regression fails it.
-constexpr std::uint64_t kBound = 110;
+// surface variation's k nearest came from its grid; 27 (a copy of the output: 26) since every
+// stage, fit and RANSAC keeps its buffers per thread and the compared fits write over kept
+// results (Primitive::fit_into; issue 7, docs/architecture.md "Buffers across frames"). The
+// one left is boost's integer_sort in the voxel reduction (its bins, for a cluster of 3000
+// points or more). The bound leaves room for a change of the libraries and is far below what an
+// allocation per point or per RANSAC hypothesis costs (clusters of 1300 and 2300
+// points, up to 1000 hypotheses per RANSAC): such a regression fails it.
+constexpr std::uint64_t kBound = 8;
 
 // The Detection without its measured times.
 nlohmann::json comparable(const Detection& d) {

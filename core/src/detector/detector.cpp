@@ -28,16 +28,26 @@ double ms_since(Clock::time_point t0) {
   return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
 }
 
-// A string_view: a stage name is turned into a std::string only when it is new in `timings`
-// (a literal longer than the short-string buffer would allocate on every call).
-void add_time(std::vector<StageTiming>& timings, std::string_view stage, double ms) {
-  for (StageTiming& t : timings) {
+// An object's stage time while the frame runs: the name a view of a literal or of
+// Impl::fit_stage, so that recording it allocates nothing; only the output's StageTiming owns
+// a string.
+struct ObjectStageTime {
+  std::string_view stage;
+  double ms;
+};
+
+// Adds `ms` to the entry named `stage`, or appends one: a string_view, so a name is turned
+// into a std::string only when it is new in an output's `timings`.
+template <typename Timing>
+void add_time(std::vector<Timing>& timings, std::string_view stage, double ms) {
+  for (Timing& t : timings) {
     if (t.stage == stage) {
       t.ms += ms;
       return;
     }
   }
-  timings.push_back({std::string(stage), ms});
+  using Name = decltype(Timing::stage);  // std::string or std::string_view
+  timings.push_back({Name(stage), ms});
 }
 
 const nlohmann::json& plugin_config(const DeploymentConfig& config, const std::string& name) {
@@ -52,6 +62,7 @@ struct Detector::Impl {
   DeploymentConfig config;
   std::vector<std::shared_ptr<Primitive>> primitives;   // in config order
   std::vector<std::pair<std::string, Band>> bands;      // same order
+  std::vector<std::string> fit_stage;                   // same order: "fit_" + type
   std::shared_ptr<RobotAdapter> robot;
 
   // The candidates of selection.method compare: the band's primitive, then those whose bands
@@ -137,15 +148,16 @@ struct Detector::Impl {
   // band's, its band decides and the later candidates count as not run). Returns the index into
   // `cands` of the winner; fills object.explained and the stage times in that order.
   int decide(const std::vector<int>& cands, std::vector<FitItem>& items, DetectedObject& object,
-             std::vector<StageTiming>& timings) const {
+             std::vector<ObjectStageTime>& timings) const {
     int best = 0;
     double best_explained = -1.0;
     object.explained.reserve(cands.size());
     for (std::size_t c = 0; c < cands.size(); ++c) {
       FitItem& item = items[c];
       if (item.error) std::rethrow_exception(item.error);
-      const std::string& type = primitives[static_cast<std::size_t>(cands[c])]->type();
-      add_time(timings, "fit_" + type, item.fit_ms);
+      const std::size_t prim = static_cast<std::size_t>(cands[c]);
+      const std::string& type = primitives[prim]->type();
+      add_time(timings, fit_stage[prim], item.fit_ms);
       if (!item.takes_part) {
         add_time(timings, "selection_compare", item.compare_ms);
         if (c == 0) break;
@@ -169,7 +181,7 @@ struct Detector::Impl {
   // winner's completion (Primitive::complete) and the grasps (Sec. IV-B).
   void finish_object(const Cluster& cluster, const std::vector<int>& cands,
                      const FitContext& context, std::vector<FitItem>& items,
-                     DetectedObject& object, std::vector<StageTiming>& timings) const {
+                     DetectedObject& object, std::vector<ObjectStageTime>& timings) const {
     int best = 0;
     FitResult fit;
     if (cands.size() > 1) {
@@ -183,9 +195,9 @@ struct Detector::Impl {
     if (cands.size() > 1 && fit.status.ok()) {  // what only the winner needs
       const auto t0 = Clock::now();
       fit.status = primitive.complete(fit.model, cluster, context);
-      add_time(timings, "fit_" + primitive.type(), ms_since(t0));
+      add_time(timings, fit_stage[static_cast<std::size_t>(cands[best])], ms_since(t0));
     } else if (cands.size() == 1) {
-      add_time(timings, "fit_" + primitive.type(), items[0].fit_ms);
+      add_time(timings, fit_stage[static_cast<std::size_t>(cands[best])], items[0].fit_ms);
     }
     if (!fit.status.ok()) {
       object.no_primitive_reason = primitive.type() + " fit failed (" +
@@ -201,7 +213,14 @@ struct Detector::Impl {
   // detect()'s per-frame bookkeeping, kept per calling thread from frame to frame
   // (docs/architecture.md, "Buffers across frames"): each frame resets what it uses, and a
   // buffer allocates again only when a frame has more clusters, objects or points than before.
+  // One of detect()'s work items (below).
+  struct WorkItem {
+    enum Kind { kFilter, kVariation, kFit } kind;
+    std::size_t a, b;  // kFilter, kVariation: raw cluster; kFit: object, candidate
+  };
+
   struct FrameScratch {
+    internal::TaskQueue<WorkItem> queue{0};
     internal::ScenePrefix prefix;                       // the raw clusters' vectors reused
     std::vector<Cluster> filtered;                      // per raw cluster
     std::vector<internal::SurfaceVariation> variation;  // per raw cluster
@@ -210,7 +229,7 @@ struct Detector::Impl {
     std::vector<std::atomic<int>> pending;               // grown only: atomics do not move
     std::vector<std::atomic<std::size_t>> remaining;
     std::vector<std::size_t> order, object_of;
-    std::vector<std::vector<StageTiming>> object_timings;
+    std::vector<std::vector<ObjectStageTime>> object_timings;
     std::vector<std::vector<int>> cands;
     std::vector<FitContext> contexts;
     std::vector<std::vector<FitItem>> items;
@@ -235,6 +254,7 @@ Detector::Detector(const DeploymentConfig& config, const PluginRegistry& registr
   for (const std::string& name : config.primitives) {
     std::shared_ptr<Primitive> p = registry.create_primitive(name, plugin_config(config, name));
     impl_->bands.emplace_back(name, p->band());
+    impl_->fit_stage.push_back("fit_" + p->type());
     impl_->primitives.push_back(std::move(p));
   }
   if (!impl_->bands.empty()) internal::check_bands(impl_->bands);  // Table I: a tiling of [0, 1]
@@ -301,7 +321,7 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   order.clear();
   std::vector<std::size_t>& object_of = fs.object_of;
   object_of.assign(num_raw, 0);
-  std::vector<std::vector<StageTiming>>& object_timings = fs.object_timings;
+  std::vector<std::vector<ObjectStageTime>>& object_timings = fs.object_timings;
   std::vector<std::vector<int>>& cands = fs.cands;
   std::vector<FitContext>& contexts = fs.contexts;
   std::vector<std::vector<Impl::FitItem>>& items = fs.items;
@@ -319,11 +339,9 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   }
   cost_rate.resize(im.primitives.size(), 0.0);
 
-  struct Item {
-    enum Kind { kFilter, kVariation, kFit } kind;
-    std::size_t a, b;  // kFilter, kVariation: raw cluster; kFit: object, candidate
-  };
-  internal::TaskQueue<Item> queue(5 * num_raw + 1);  // A1, A2 and at most 3 fits per cluster
+  using Item = Impl::WorkItem;
+  internal::TaskQueue<Item>& queue = fs.queue;
+  queue.reset(5 * num_raw + 1);  // A1, A2 and at most 3 fits per cluster
   // Priorities: A1 > A2 > B; within A by raw points, within B as above.
   const double kA1 = 3e12, kA2 = 2e12, kAlternative = 1e12;
 
@@ -382,7 +400,7 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
     const std::size_t n = order.size();
     detection.objects.resize(n);
     object_timings.resize(n);
-    for (std::vector<StageTiming>& t : object_timings) t.clear();
+    for (std::vector<ObjectStageTime>& t : object_timings) t.clear();
     cands.resize(n);
     for (std::vector<int>& c : cands) c.clear();
     contexts.assign(n, FitContext{});
@@ -484,7 +502,9 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   }
   // Each object's stage times, summed in object order.
   for (std::size_t k = 0; k < num_objects; ++k) {
-    for (const StageTiming& t : object_timings[k]) add_time(detection.timing_ms, t.stage, t.ms);
+    for (const ObjectStageTime& t : object_timings[k]) {
+      add_time(detection.timing_ms, t.stage, t.ms);
+    }
   }
   detection.total_ms = ms_since(t_start);
   return detection;

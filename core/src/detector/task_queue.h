@@ -24,6 +24,17 @@ class TaskQueue {
  public:
   explicit TaskQueue(std::size_t expected_items) { heap_.reserve(expected_items); }
 
+  // Empty again, as constructed, for a queue kept from run to run (its storage kept). Not while
+  // run() runs.
+  void reset(std::size_t expected_items) {
+    heap_.clear();
+    heap_.reserve(expected_items);
+    next_seq_ = 0;
+    running_ = 0;
+    failed_ = false;
+    error_ = nullptr;
+  }
+
   // Thread-safe, also from inside a running item.
   void add(double priority, const Item& item) {
     {

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <cmath>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <string_view>
@@ -243,7 +244,9 @@ class BoxPrimitive final : public Primitive {
     obb_params.finish();
     auto at = model.params.begin();
     while (at != model.params.end() && at->name != "v1") ++at;
-    model.params.insert(at + 1, obb.params.begin(), obb.params.end());
+    // Moved in: the obb's strings and vectors become the model's (the fit reserved their room).
+    model.params.insert(at + 1, std::make_move_iterator(obb.params.begin()),
+                        std::make_move_iterator(obb.params.end()));
     return Status::Ok();
   }
 
@@ -305,6 +308,7 @@ class BoxPrimitive final : public Primitive {
     }
 
     // centroid, v0, v1, the oriented box's three, num_planes, three per plane.
+    // 7 + 3 per plane, and the oriented box's 3 that complete() adds to a compared fit.
     plugin_support::ParamWriter params(model, 7 + 3 * planes.size());
     params.put("centroid", b_c);
     params.put("v0", v0);

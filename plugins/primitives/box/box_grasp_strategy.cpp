@@ -2,14 +2,17 @@
 // whose normal is along +-v1, a Top grasp on the plane whose normal is along z_hat.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "box_internal.h"
 #include "primgrasp/robot_adapter.h"
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::box {
 namespace {
@@ -73,11 +76,28 @@ std::vector<Grasp> BoxGraspStrategy::generate(const PrimitiveModel& model, const
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 3; ++c) axes(r, c) = (*axes_values)[static_cast<std::size_t>(3 * r + c)];
 
-  std::vector<PlaneView> planes;
+  struct Scratch {
+    std::vector<PlaneView> planes;  // kept per thread (docs/architecture.md)
+  };
+  std::vector<PlaneView>& planes = thread_scratch<Scratch>().planes;
+  planes.clear();
+  // plane_<i>_centroid, _normal, _points, looked up without building a string per name.
+  const auto param = [&](int i, const char* suffix) -> const std::vector<double>* {
+    char name[40];
+    std::snprintf(name, sizeof name, "plane_%d_%s", i, suffix);
+    for (const NamedParam& p : model.params) {
+      if (p.name == name) return &p.values;
+    }
+    return nullptr;
+  };
+  const auto vec3 = [](const std::vector<double>* v) {
+    return v != nullptr && v->size() == 3 ? Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2])
+                                          : Eigen::Vector3d::Constant(kNaN);
+  };
   for (int i = 0; i < static_cast<int>(k); ++i) {
-    const std::string prefix = "plane_" + std::to_string(i) + "_";
-    PlaneView p{model.vec3(prefix + "centroid"), model.vec3(prefix + "normal"),
-                model.scalar(prefix + "points")};
+    const std::vector<double>* points = param(i, "points");
+    PlaneView p{vec3(param(i, "centroid")), vec3(param(i, "normal")),
+                points != nullptr && points->size() == 1 ? (*points)[0] : kNaN};
     if (!p.centroid.allFinite() || !p.normal.allFinite() || !std::isfinite(p.points) ||
         p.normal.norm() < 0.5) {
       continue;
@@ -109,7 +129,8 @@ std::vector<Grasp> BoxGraspStrategy::generate(const PrimitiveModel& model, const
     request.object_width = width_along(cluster, axes, extents, request.closing);
     Grasp g = robot.make_grasp(request);
     if (g.g_p.allFinite() && g.g1.allFinite() && g.g2.allFinite() && g.pose.allFinite()) {
-      grasps.push_back(g);
+      if (grasps.empty()) grasps.reserve(3);  // at most two sides and the top (Table IV)
+      grasps.push_back(std::move(g));
     }
   };
 

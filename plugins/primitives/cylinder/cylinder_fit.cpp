@@ -52,6 +52,7 @@ struct FitScratch {
       std::make_shared<pcl::PointCloud<pcl::Normal>>();
   std::vector<Eigen::Vector2d> flat, use;     // circle_about_axis
   std::vector<double> res, sorted;            // residuals, their sorted copy
+  cylinder_detail::Protrusion protrusion;
   // circle_about_axis' least squares: up to kInlineRows rows in storage of that capacity (no
   // heap, whatever the row count of the round), more in heap matrices.
   static constexpr int kInlineRows = 2048;
@@ -678,8 +679,9 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   std::vector<char>& is_inlier = s.is_inlier;
   is_inlier.assign(n, 0);
   for (int i : inliers) is_inlier[i] = 1;
-  const cylinder_detail::Protrusion protrusion = cylinder_detail::find_protrusion(
-      pts, is_inlier, c_c, c.axis, c.radius, t_min - t_mean, t_max - t_mean, o.protrusion);
+  cylinder_detail::Protrusion& protrusion = s.protrusion;
+  cylinder_detail::find_protrusion(pts, is_inlier, c_c, c.axis, c.radius, t_min - t_mean,
+                                   t_max - t_mean, o.protrusion, protrusion);
 
   PrimitiveModel& m = result.model;
   if (!(c_c.allFinite() && std::isfinite(c_h) && std::isfinite(rmse))) {

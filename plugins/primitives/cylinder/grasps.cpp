@@ -1,26 +1,26 @@
 // Grasp generation for cylindrical objects, Table III.
 #include <cmath>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
 #include "cylinder.h"
 #include "model_params.h"
+#include "primgrasp/thread_scratch.h"
 
 namespace primgrasp {
 namespace {
 
-GraspRequest request(GraspKind kind, const char* label, const Eigen::Vector3d& g_p,
-                     const Eigen::Vector3d& approach, const Eigen::Vector3d& closing,
-                     double width) {
-  GraspRequest r;
+// Into `r` (its label's storage reused).
+void request(GraspRequest& r, GraspKind kind, const char* label, const Eigen::Vector3d& g_p,
+             const Eigen::Vector3d& approach, const Eigen::Vector3d& closing, double width) {
   r.kind = kind;
   r.label = label;
   r.g_p = g_p;
   r.approach = approach;
   r.closing = closing;
   r.object_width = width;
-  return r;
 }
 
 }  // namespace
@@ -47,8 +47,17 @@ std::vector<Grasp> cylinder_grasps(const PrimitiveModel& model, const CylinderOp
   const bool upright = upright_flag > 0.5;
   const bool wide = c_r > omega / 2;  // Side and Top are not feasible (Sec. IV-B-2)
 
-  std::vector<GraspRequest> requests;
-  requests.reserve(2);  // at most two per cylinder (Table III)
+  // At most two per cylinder (Table III), kept per thread: a label's string keeps its storage.
+  struct Requests {
+    GraspRequest r[2];
+    int n = 0;
+    GraspRequest& next() { return r[n++]; }
+    const GraspRequest* begin() const { return r; }
+    const GraspRequest* end() const { return r + n; }
+    std::size_t size() const { return static_cast<std::size_t>(n); }
+  };
+  Requests& requests = thread_scratch<Requests>();
+  requests.n = 0;
   if (!upright) {
     // Top grasp (lateral): g_p = c_c + c_r z, g_{1,2} = g'_p -/+ Omega/2 c_perp.
     // c_perp = axis x z is horizontal and orthogonal to the axis; a lateral axis is at least
@@ -56,13 +65,12 @@ std::vector<Grasp> cylinder_grasps(const PrimitiveModel& model, const CylinderOp
     Eigen::Vector3d c_perp = a.cross(z);
     if (!(c_perp.norm() > 1e-6)) return {};
     c_perp.normalize();
-    requests.push_back(
-        request(GraspKind::kTop, "top", c_c + c_r * z, -z, c_perp, 2 * c_r));
+    request(requests.next(), GraspKind::kTop, "top", c_c + c_r * z, -z, c_perp, 2 * c_r);
   } else if (wide) {
     // Pinch grasp: g_p = c_c + c_r y + c_h/2 z, g_{1,2} = g'_p -/+ Omega/2 y; the fingers hold
     // the rim, whose thickness is pinch_wall.
-    requests.push_back(request(GraspKind::kPinch, "pinch", c_c + c_r * y + c_h / 2 * z, -z, y,
-                               options.pinch_wall));
+    request(requests.next(), GraspKind::kPinch, "pinch", c_c + c_r * y + c_h / 2 * z, -z, y,
+            options.pinch_wall);
   } else {
     const bool protrusion = protrusion_flag > 0.5 && c_pr.allFinite() && c_pr.norm() > 0.5;
     if (protrusion) {
@@ -73,15 +81,15 @@ std::vector<Grasp> cylinder_grasps(const PrimitiveModel& model, const CylinderOp
       Eigen::Vector3d c_perp_pr = pr.cross(a);
       if (c_perp_pr.norm() > 1e-6) {
         c_perp_pr.normalize();
-        requests.push_back(request(GraspKind::kSide, "side_opposite_protrusion", c_c - c_r * pr,
-                                   pr, c_perp_pr, 2 * c_r));
+        request(requests.next(), GraspKind::kSide, "side_opposite_protrusion", c_c - c_r * pr,
+                pr, c_perp_pr, 2 * c_r);
       }
     } else {
       // Side grasp (upright): g_p = c_c + c_r y, g_{1,2} = g'_p -/+ Omega/2 x.
-      requests.push_back(request(GraspKind::kSide, "side", c_c + c_r * y, -y, x, 2 * c_r));
+      request(requests.next(), GraspKind::kSide, "side", c_c + c_r * y, -y, x, 2 * c_r);
     }
     // Top grasp (upright): g_p = c_c + c_h/2 z, g_{1,2} = g'_p -/+ Omega/2 x.
-    requests.push_back(request(GraspKind::kTop, "top", c_c + c_h / 2 * z, -z, x, 2 * c_r));
+    request(requests.next(), GraspKind::kTop, "top", c_c + c_h / 2 * z, -z, x, 2 * c_r);
   }
 
   std::vector<Grasp> grasps;
@@ -90,7 +98,7 @@ std::vector<Grasp> cylinder_grasps(const PrimitiveModel& model, const CylinderOp
     Grasp g = robot.make_grasp(r);
     // A lateral cylinder wider than the gripper keeps its Top grasp, marked as not fitting.
     if (!upright && wide) g.fits_gripper = false;
-    grasps.push_back(g);
+    grasps.push_back(std::move(g));
   }
   return grasps;
 }

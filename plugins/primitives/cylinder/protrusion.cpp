@@ -18,11 +18,13 @@ struct ProtrusionScratch {
 
 }  // namespace
 
-Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
-                           const std::vector<char>& is_inlier, const Eigen::Vector3d& center,
-                           const Eigen::Vector3d& axis, double radius, double t_min,
-                           double t_max, const CylinderOptions::Protrusion& options) {
-  Protrusion out;
+void find_protrusion(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& is_inlier,
+                     const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double radius,
+                     double t_min, double t_max, const CylinderOptions::Protrusion& options,
+                     Protrusion& out) {
+  out.found = false;
+  out.direction = Eigen::Vector3d::Zero();
+  out.points.clear();
   ProtrusionScratch& s = thread_scratch<ProtrusionScratch>();
   std::vector<int>& candidates = s.candidates;
   candidates.clear();
@@ -34,7 +36,7 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
     const double gap = (d - t * axis).norm() - radius;
     if (gap > options.min_gap && gap <= options.max_reach) candidates.push_back(static_cast<int>(i));
   }
-  if (static_cast<int>(candidates.size()) < options.min_points) return out;
+  if (static_cast<int>(candidates.size()) < options.min_points) return;
 
   // Euclidean clusters of the candidates (two are linked within cluster_tolerance, as PCL's
   // EuclideanClusterExtraction links them): the biggest component of at least min_points; of
@@ -61,7 +63,7 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
   for (std::size_t k = 0; k < candidates.size(); ++k) {
     if (components.labels()[k] == best) biggest.push_back(static_cast<int>(k));
   }
-  if (biggest.empty()) return out;
+  if (biggest.empty()) return;
 
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   out.points.reserve(biggest.size());
@@ -73,10 +75,21 @@ Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
   // c_pr: the part of (centroid - c_c) orthogonal to the axis.
   Eigen::Vector3d dir = centroid - center;
   dir -= dir.dot(axis) * axis;
-  if (!(dir.norm() > 1e-6)) return Protrusion{};
+  if (!(dir.norm() > 1e-6)) {
+    out.points.clear();  // none found
+    return;
+  }
   std::sort(out.points.begin(), out.points.end());
   out.direction = dir.normalized();
   out.found = true;
+}
+
+Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
+                           const std::vector<char>& is_inlier, const Eigen::Vector3d& center,
+                           const Eigen::Vector3d& axis, double radius, double t_min,
+                           double t_max, const CylinderOptions::Protrusion& options) {
+  Protrusion out;
+  find_protrusion(points, is_inlier, center, axis, radius, t_min, t_max, options, out);
   return out;
 }
 

@@ -89,6 +89,7 @@ class SphereStrategy final : public GraspStrategy {
     const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
                           z = Eigen::Vector3d::UnitZ();
     std::vector<Grasp> grasps;
+    grasps.reserve(2);  // Side and Top (Table II)
     GraspRequest side;
     side.kind = GraspKind::kSide;
     side.label = "side";
