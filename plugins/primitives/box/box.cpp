@@ -237,7 +237,11 @@ class BoxPrimitive final : public Primitive {
         face = model.vec3(prefix + "normal");
       }
     }
-    PrimitiveModel obb;
+    // The three parameters built in a model kept per thread, then moved into `model`.
+    struct ObbScratch {
+      PrimitiveModel obb;
+    };
+    PrimitiveModel& obb = thread_scratch<ObbScratch>().obb;
     plugin_support::ParamWriter obb_params(obb, 3);
     const Status s = put_oriented_box(obb_params, cluster, face, context);
     if (!s.ok()) return s;
@@ -308,8 +312,8 @@ class BoxPrimitive final : public Primitive {
     }
 
     // centroid, v0, v1, the oriented box's three, num_planes, three per plane.
-    // 7 + 3 per plane, and the oriented box's 3 that complete() adds to a compared fit.
-    plugin_support::ParamWriter params(model, 7 + 3 * planes.size());
+    // 7 + 3 per plane, and room for the oriented box's 3 that complete() adds to a compared fit.
+    plugin_support::ParamWriter params(model, 10 + 3 * planes.size());
     params.put("centroid", b_c);
     params.put("v0", v0);
     params.put("v1", v1);
