@@ -373,7 +373,10 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
     md << "| steady state: no allocation per frame beyond the output | mug: "
        << fmt("%.0f", per) << " heap allocations per frame (" << fmt("%.1f", counter(alloc, "heap_MB_per_frame"))
        << " MB); a copy of the output needs " << fmt("%.0f", floor) << " | "
-       << (per <= floor ? "met" : "**missed** by " + fmt("%.0f", per - floor) + " allocations") << " |\n";
+       << (per <= floor ? "met"
+                          : "**missed** by " + fmt("%.0f", per - floor) +
+                                (per - floor == 1 ? " allocation" : " allocations"))
+       << " |\n";
   }
   if (mug_mem) {
     const double peak = std::max(mug_mem->load_peak_kb, mug_mem->detect_peak_kb) / 1024.0;
