@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iterator>
 #include <string>
 
@@ -234,83 +235,81 @@ TEST(ScaledSelection, DeterministicForTheSameInput) {
   EXPECT_EQ(internal::reduce_points(pts, 700), internal::reduce_points(pts, 700));
 }
 
-// reduce_points searches its leaf with voxel_grid_count: it must be the size of PCL's output
-// exactly (any other count would pick another leaf), over leaves from 0.1 mm (most voxels hold
-// one point) to 5 cm, on a box and on a sphere far from the origin (large coordinates, where
-// float rounding of p / leaf matters).
-TEST(ScaledSelection, VoxelCountIsPclsOutputSize) {
+// The clouds of the voxel tests: a box and a sphere far from the origin (large coordinates,
+// where float rounding of p / leaf matters), 1 mm noise.
+std::vector<std::vector<Eigen::Vector3d>> voxel_test_clouds() {
   SampleOptions so;
   so.noise = 0.001;
-  const auto box = testing::sample_box({0.3, -0.2, 0.03}, testing::yaw_rotation(0.5),
-                                       {0.12, 0.08, 0.06}, so).points;
-  const auto ball = testing::sample_sphere({1.7, 2.3, 0.9}, 0.05, so).points;
+  return {testing::sample_box({0.3, -0.2, 0.03}, testing::yaw_rotation(0.5), {0.12, 0.08, 0.06},
+                              so).points,
+          testing::sample_sphere({1.7, 2.3, 0.9}, 0.05, so).points};
+}
+
+// pcl::VoxelGrid on `pts` at leaves from 0.1 mm (most voxels hold one point) to 5 cm: `check`
+// gets the float coordinates, the leaf and VoxelGrid's output; returns the leaves run.
+int for_each_voxel_grid(
+    const std::vector<Eigen::Vector3d>& pts,
+    const std::function<void(const std::vector<float>&, float,
+                             const pcl::PointCloud<pcl::PointXYZ>&)>& check) {
+  std::vector<float> xyz;
+  pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
+  for (const auto& p : pts) {
+    xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
+                           static_cast<float>(p.z())});
+    cloud->push_back(pcl::PointXYZ(xyz[xyz.size() - 3], xyz[xyz.size() - 2], xyz.back()));
+  }
+  pcl::VoxelGrid<pcl::PointXYZ> grid;
+  grid.setInputCloud(cloud);
+  int leaves = 0;
+  for (double leaf = 1e-4; leaf < 0.05; leaf *= 1.07, ++leaves) {
+    const float l = static_cast<float>(leaf);
+    grid.setLeafSize(l, l, l);
+    pcl::PointCloud<pcl::PointXYZ> out;
+    grid.filter(out);
+    check(xyz, l, out);
+  }
+  return leaves;
+}
+
+// reduce_points searches its leaf with voxel_grid_count: it must be the size of PCL's output
+// exactly (any other count would pick another leaf).
+TEST(ScaledSelection, VoxelCountIsPclsOutputSize) {
   int compared = 0;
-  for (const auto* pts : {&box, &ball}) {
-    std::vector<float> xyz;
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-    for (const auto& p : *pts) {
-      xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                             static_cast<float>(p.z())});
-      cloud->push_back(pcl::PointXYZ(xyz[xyz.size() - 3], xyz[xyz.size() - 2], xyz.back()));
-    }
-    pcl::VoxelGrid<pcl::PointXYZ> grid;
-    grid.setInputCloud(cloud);
-    for (double leaf = 1e-4; leaf < 0.05; leaf *= 1.07) {
-      const float l = static_cast<float>(leaf);
-      grid.setLeafSize(l, l, l);
-      pcl::PointCloud<pcl::PointXYZ> out;
-      grid.filter(out);
-      EXPECT_EQ(internal::voxel_grid_count(xyz, l), out.size()) << "leaf " << leaf;
-      ++compared;
-    }
+  for (const auto& pts : voxel_test_clouds()) {
+    compared += for_each_voxel_grid(pts, [](const std::vector<float>& xyz, float leaf,
+                                            const pcl::PointCloud<pcl::PointXYZ>& out) {
+      EXPECT_EQ(internal::voxel_grid_count(xyz, leaf), out.size()) << "leaf " << leaf;
+    });
   }
   EXPECT_GT(compared, 100);
 }
 
 // reduce_points' centroids are pcl::VoxelGrid's output point for point and bit for bit (the same
-// float sums in the same order), on the same shapes and leaves as above, and on a cloud whose
-// voxel count would overflow PCL's int indices (PCL then returns its input).
+// float sums in the same order), on the same clouds and leaves, and on a cloud whose voxel count
+// overflows PCL's int indices (PCL then returns its input).
 TEST(ScaledSelection, VoxelCentroidsArePclsOutput) {
-  SampleOptions so;
-  so.noise = 0.001;
-  const auto box = testing::sample_box({0.3, -0.2, 0.03}, testing::yaw_rotation(0.5),
-                                       {0.12, 0.08, 0.06}, so).points;
-  const auto ball = testing::sample_sphere({1.7, 2.3, 0.9}, 0.05, so).points;
-  const std::vector<Eigen::Vector3d> spread = [&] {
-    std::vector<Eigen::Vector3d> v = {{-50.0, -50.0, -50.0}, {50.0, 50.0, 50.0}};
-    v.insert(v.end(), ball.begin(), ball.begin() + 50);
-    return v;
-  }();
+  std::vector<std::vector<Eigen::Vector3d>> clouds = voxel_test_clouds();
+  std::vector<Eigen::Vector3d> spread = {{-50.0, -50.0, -50.0}, {50.0, 50.0, 50.0}};
+  spread.insert(spread.end(), clouds[1].begin(), clouds[1].begin() + 50);
+  clouds.push_back(spread);
   int compared = 0, merged = 0, overflowed = 0;
   std::vector<Eigen::Vector3f> ours;
-  for (const auto* pts : {&box, &ball, &spread}) {
-    std::vector<float> xyz;
-    pcl::PointCloud<pcl::PointXYZ>::Ptr cloud(new pcl::PointCloud<pcl::PointXYZ>);
-    for (const auto& p : *pts) {
-      xyz.insert(xyz.end(), {static_cast<float>(p.x()), static_cast<float>(p.y()),
-                             static_cast<float>(p.z())});
-      cloud->push_back(pcl::PointXYZ(xyz[xyz.size() - 3], xyz[xyz.size() - 2], xyz.back()));
-    }
-    pcl::VoxelGrid<pcl::PointXYZ> grid;
-    grid.setInputCloud(cloud);
-    for (double leaf = 1e-4; leaf < 0.05; leaf *= 1.07) {
-      const float l = static_cast<float>(leaf);
-      grid.setLeafSize(l, l, l);
-      pcl::PointCloud<pcl::PointXYZ> out;
-      grid.filter(out);
-      internal::voxel_grid_centroids(xyz, l, ours);
+  for (std::size_t c = 0; c < clouds.size(); ++c) {
+    const std::size_t n = clouds[c].size();
+    compared += for_each_voxel_grid(clouds[c], [&](const std::vector<float>& xyz, float leaf,
+                                                   const pcl::PointCloud<pcl::PointXYZ>& out) {
+      internal::voxel_grid_centroids(xyz, leaf, ours);
       ASSERT_EQ(ours.size(), out.size()) << "leaf " << leaf;
       for (std::size_t i = 0; i < ours.size(); ++i) {
         ASSERT_EQ(ours[i], out[i].getVector3fMap()) << "leaf " << leaf << ", point " << i;
       }
-      if (out.size() < pts->size() / 2) ++merged;
-      if (pts == &spread && out.size() == pts->size()) ++overflowed;
-      ++compared;
-    }
+      if (out.size() < n / 2) ++merged;
+      if (c == 2 && out.size() == n) ++overflowed;
+    });
   }
   EXPECT_EQ(compared, 3 * 92);  // 92 leaves per cloud
-  EXPECT_GT(merged, 60);  // many leaves average several points per voxel
-  EXPECT_EQ(overflowed, 92);  // every leaf overflows PCL's int indices on the 100 m cloud
+  EXPECT_GT(merged, 60);        // many leaves average several points per voxel
+  EXPECT_EQ(overflowed, 92);    // every leaf overflows PCL's int indices on the 100 m cloud
 }
 
 TEST(ScaledSelection, WorkIsBoundedByMaxPoints) {

@@ -61,31 +61,55 @@ double exp_neg_unit(double t) {
   return e4 * e4;
 }
 
+namespace {
+
+// pcl::VoxelGrid<PointXYZ>::applyFilter's voxel indices, with its float and int arithmetic:
+// the bounds, the overflow check, then per point ijk = floor(p * (1 / leaf)) - min_b and
+// idx = i + j * div_x + k * div_x * div_y.
+struct VoxelIndexing {
+  bool overflow = false;  // PCL then returns its input unchanged
+  float inv = 0.0f;
+  Eigen::Array3i min_b = Eigen::Array3i::Zero();
+  int mul_y = 0, mul_z = 0;
+
+  VoxelIndexing(const std::vector<float>& xyz, float leaf) {
+    const std::size_t n = xyz.size() / 3;
+    Eigen::Array3f lo = Eigen::Array3f::Constant(std::numeric_limits<float>::max());
+    Eigen::Array3f hi = Eigen::Array3f::Constant(std::numeric_limits<float>::lowest());
+    for (std::size_t i = 0; i < n; ++i) {
+      const Eigen::Map<const Eigen::Array3f> p(xyz.data() + 3 * i);
+      lo = lo.min(p);
+      hi = hi.max(p);
+    }
+    inv = 1.0f / leaf;
+    std::int64_t cells = 1;
+    Eigen::Array3i div_b;
+    for (int a = 0; a < 3; ++a) {
+      cells *= static_cast<std::int64_t>((hi[a] - lo[a]) * inv) + 1;
+      min_b[a] = static_cast<int>(std::floor(lo[a] * inv));
+      div_b[a] = static_cast<int>(std::floor(hi[a] * inv)) - min_b[a] + 1;
+    }
+    overflow = cells > static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max());
+    mul_y = div_b[0];
+    mul_z = div_b[0] * div_b[1];
+  }
+
+  unsigned int index(const float* p) const {
+    const int i0 = static_cast<int>(std::floor(p[0] * inv) - static_cast<float>(min_b[0]));
+    const int i1 = static_cast<int>(std::floor(p[1] * inv) - static_cast<float>(min_b[1]));
+    const int i2 = static_cast<int>(std::floor(p[2] * inv) - static_cast<float>(min_b[2]));
+    return static_cast<unsigned int>(i0 + i1 * mul_y + i2 * mul_z);
+  }
+};
+
+}  // namespace
+
 std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf) {
   const std::size_t n = xyz.size() / 3;
   if (n == 0) return 0;
-  // pcl::VoxelGrid::applyFilter: bounds, the overflow check, then per point
-  // ijk = floor(p * (1 / leaf)) - min_b and idx = i + j * div_x + k * div_x * div_y, all in
-  // float and int as it computes them; one output point per distinct idx.
-  Eigen::Array3f lo = Eigen::Array3f::Constant(std::numeric_limits<float>::max());
-  Eigen::Array3f hi = Eigen::Array3f::Constant(std::numeric_limits<float>::lowest());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Map<const Eigen::Array3f> p(xyz.data() + 3 * i);
-    lo = lo.min(p);
-    hi = hi.max(p);
-  }
-  const float inv = 1.0f / leaf;
-  std::int64_t cells = 1;
-  Eigen::Array3i min_b, div_b;
-  for (int a = 0; a < 3; ++a) {
-    cells *= static_cast<std::int64_t>((hi[a] - lo[a]) * inv) + 1;
-    min_b[a] = static_cast<int>(std::floor(lo[a] * inv));
-    div_b[a] = static_cast<int>(std::floor(hi[a] * inv)) - min_b[a] + 1;
-  }
-  if (cells > static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max())) {
-    return n;  // PCL then returns its input unchanged
-  }
-  const int mul_y = div_b[0], mul_z = div_b[0] * div_b[1];
+  // One output point per distinct index.
+  const VoxelIndexing voxels(xyz, leaf);
+  if (voxels.overflow) return n;
   // Distinct indices by open addressing (slots hold idx + 1; 0 is empty).
   std::size_t capacity = 16;
   while (capacity < 2 * n) capacity <<= 1;
@@ -96,12 +120,7 @@ std::size_t voxel_grid_count(const std::vector<float>& xyz, float leaf) {
   slots.assign(capacity, 0);
   std::size_t distinct = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const float* p = xyz.data() + 3 * i;
-    const int i0 = static_cast<int>(std::floor(p[0] * inv) - static_cast<float>(min_b[0]));
-    const int i1 = static_cast<int>(std::floor(p[1] * inv) - static_cast<float>(min_b[1]));
-    const int i2 = static_cast<int>(std::floor(p[2] * inv) - static_cast<float>(min_b[2]));
-    const std::uint64_t key =
-        static_cast<std::uint64_t>(static_cast<unsigned int>(i0 + i1 * mul_y + i2 * mul_z)) + 1;
+    const std::uint64_t key = static_cast<std::uint64_t>(voxels.index(xyz.data() + 3 * i)) + 1;
     std::size_t h = static_cast<std::size_t>((key * 0x9E3779B97F4A7C15ull) >> 20) & (capacity - 1);
     while (slots[h] != 0 && slots[h] != key) h = (h + 1) & (capacity - 1);
     if (slots[h] == 0) {
@@ -117,30 +136,15 @@ void voxel_grid_centroids(const std::vector<float>& xyz, float leaf,
   out.clear();
   const std::size_t n = xyz.size() / 3;
   if (n == 0) return;
-  // pcl::VoxelGrid<PointXYZ>::applyFilter step by step (its arithmetic, voxel_grid_count's
-  // bounds and indices), the default settings: every voxel kept, the centroid of its points.
-  Eigen::Array3f lo = Eigen::Array3f::Constant(std::numeric_limits<float>::max());
-  Eigen::Array3f hi = Eigen::Array3f::Constant(std::numeric_limits<float>::lowest());
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Map<const Eigen::Array3f> p(xyz.data() + 3 * i);
-    lo = lo.min(p);
-    hi = hi.max(p);
-  }
-  const float inv = 1.0f / leaf;
-  std::int64_t cells = 1;
-  Eigen::Array3i min_b, div_b;
-  for (int a = 0; a < 3; ++a) {
-    cells *= static_cast<std::int64_t>((hi[a] - lo[a]) * inv) + 1;
-    min_b[a] = static_cast<int>(std::floor(lo[a] * inv));
-    div_b[a] = static_cast<int>(std::floor(hi[a] * inv)) - min_b[a] + 1;
-  }
-  if (cells > static_cast<std::int64_t>(std::numeric_limits<std::int32_t>::max())) {
+  // pcl::VoxelGrid<PointXYZ>::applyFilter step by step, the default settings: every voxel
+  // kept, the centroid of its points.
+  const VoxelIndexing voxels(xyz, leaf);
+  if (voxels.overflow) {
     for (std::size_t i = 0; i < n; ++i) {
       out.emplace_back(Eigen::Map<const Eigen::Vector3f>(xyz.data() + 3 * i));
     }
     return;  // PCL returns its input unchanged
   }
-  const int mul_y = div_b[0], mul_z = div_b[0] * div_b[1];
   // PCL's (voxel index, point) pairs, sorted by its call (boost's integer_sort, the same
   // shift): the same order within a voxel, so the same float sums.
   struct IndexPair {
@@ -154,12 +158,7 @@ void voxel_grid_centroids(const std::vector<float>& xyz, float leaf,
   std::vector<IndexPair>& pairs = thread_scratch<CentroidScratch>().pairs;
   pairs.clear();
   for (std::size_t i = 0; i < n; ++i) {
-    const float* p = xyz.data() + 3 * i;
-    const int i0 = static_cast<int>(std::floor(p[0] * inv) - static_cast<float>(min_b[0]));
-    const int i1 = static_cast<int>(std::floor(p[1] * inv) - static_cast<float>(min_b[1]));
-    const int i2 = static_cast<int>(std::floor(p[2] * inv) - static_cast<float>(min_b[2]));
-    pairs.push_back({static_cast<unsigned int>(i0 + i1 * mul_y + i2 * mul_z),
-                     static_cast<unsigned int>(i)});
+    pairs.push_back({voxels.index(xyz.data() + 3 * i), static_cast<unsigned int>(i)});
   }
   boost::sort::spreadsort::integer_sort(pairs.begin(), pairs.end(),
                                         [](const IndexPair& x, unsigned offset) {

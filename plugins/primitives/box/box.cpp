@@ -13,6 +13,7 @@
 
 #include "box_internal.h"
 #include "primgrasp/thread_scratch.h"
+#include "common/in_place_primitive.h"
 #include "common/param_writer.h"
 #include "common/point_budget.h"
 #include "common/schema_defaults.h"
@@ -140,7 +141,7 @@ Eigen::Vector3d canonical(Eigen::Vector3d v) {
   return v[i] < 0.0 ? Eigen::Vector3d(-v) : v;
 }
 
-class BoxPrimitive final : public Primitive {
+class BoxPrimitive final : public plugin_support::InPlacePrimitive {
  public:
   explicit BoxPrimitive(const box::BoxOptions& options)
       : options_(options), strategy_(options.direction_tolerance_deg) {}
@@ -155,12 +156,6 @@ class BoxPrimitive final : public Primitive {
   // which a compared fit leaves out (complete()). (CGAL's optimal box, the obb_* before issue 7,
   // was no choice either: on a 2.5D view the smallest box is not unique and CGAL's was often
   // turned 10-20 degrees off the faces, measured on the mOSD box scenes.)
-  std::vector<double> surface_distances(const PrimitiveModel& model,
-                                        const std::vector<Eigen::Vector3d>& points) const override {
-    std::vector<double> d;
-    surface_distances_into(model, points, d);
-    return d;
-  }
   void surface_distances_into(const PrimitiveModel& model,
                               const std::vector<Eigen::Vector3d>& points,
                               std::vector<double>& d) const override {
@@ -200,12 +195,6 @@ class BoxPrimitive final : public Primitive {
       const Eigen::Vector3d out = (axes * p - center).cwiseAbs() - half;  // > 0: outside
       d.push_back(out.maxCoeff() <= 0.0 ? -out.maxCoeff() : out.cwiseMax(0.0).norm());
     }
-  }
-
-  FitResult fit(const Cluster& cluster, const FitContext& context) const override {
-    FitResult result;
-    fit_into(cluster, context, result);
-    return result;
   }
 
   // Over an earlier result: its parameters' strings and vectors, its inliers and this thread's

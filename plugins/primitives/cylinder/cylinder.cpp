@@ -5,6 +5,7 @@
 #include <string>
 #include <utility>
 
+#include "common/in_place_primitive.h"
 #include "common/schema_defaults.h"
 #include "model_params.h"
 #include "primgrasp/error.h"
@@ -118,27 +119,18 @@ class CylinderStrategy final : public GraspStrategy {
   const CylinderOptions options_;
 };
 
-class CylinderPrimitive final : public Primitive {
+class CylinderPrimitive final : public plugin_support::InPlacePrimitive {
  public:
   explicit CylinderPrimitive(CylinderOptions options)
       : options_(std::move(options)), strategy_(options_) {}
   const std::string& type() const override { return type_; }
   Band band() const override { return options_.band; }
-  FitResult fit(const Cluster& cluster, const FitContext& context) const override {
-    return fit_cylinder(cluster, options_, context.seed);
-  }
   void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
     fit_cylinder(cluster, options_, context.seed, out);
   }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
   // The distance to the closed cylinder of the model (Fig. 5): radius c_r around the axis
   // through c_c, caps at c_c -/+ c_h / 2 along it -- so a visible lid counts, a handle does not.
-  std::vector<double> surface_distances(const PrimitiveModel& model,
-                                        const std::vector<Eigen::Vector3d>& points) const override {
-    std::vector<double> d;
-    surface_distances_into(model, points, d);
-    return d;
-  }
   void surface_distances_into(const PrimitiveModel& model,
                               const std::vector<Eigen::Vector3d>& points,
                               std::vector<double>& d) const override {

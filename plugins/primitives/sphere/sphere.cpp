@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "common/in_place_primitive.h"
 #include "common/schema_defaults.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
@@ -108,25 +109,16 @@ class SphereStrategy final : public GraspStrategy {
   }
 };
 
-class Sphere final : public Primitive {
+class Sphere final : public plugin_support::InPlacePrimitive {
  public:
   Sphere(Band band, sphere_detail::SphereFitOptions options) : band_(band), options_(options) {}
   const std::string& type() const override { return type_; }
   Band band() const override { return band_; }
-  FitResult fit(const Cluster& cluster, const FitContext& context) const override {
-    return sphere_detail::fit_sphere(cluster.points, options_, context.seed);
-  }
   void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
     sphere_detail::fit_sphere(cluster.points, options_, context.seed, out);
   }
   const GraspStrategy& grasp_strategy() const override { return strategy_; }
   // | |p - s_c| - s_r |: the distance to the sphere's surface.
-  std::vector<double> surface_distances(const PrimitiveModel& model,
-                                        const std::vector<Eigen::Vector3d>& points) const override {
-    std::vector<double> d;
-    surface_distances_into(model, points, d);
-    return d;
-  }
   void surface_distances_into(const PrimitiveModel& model,
                               const std::vector<Eigen::Vector3d>& points,
                               std::vector<double>& d) const override {
