@@ -2,9 +2,9 @@
 // or Levenberg-Marquardt"), over a PCL sample consensus model. It takes the decisions of
 // pcl::RandomSampleConsensus<PointT>::computeModel run sequentially (setNumberOfThreads(-1)),
 // with the same stopping rule, but keeps its buffers: pcl::RandomSampleConsensus allocates its
-// sample and coefficient vectors on every computeModel, and a model and a RANSAC object per fit
-// cost about 60 heap allocations per frame on the mug scene (issue 7, "no allocation per frame
-// beyond the output"). tests/plugin_support/test_ransac.cpp checks the sameness against PCL.
+// sample and coefficient vectors on every computeModel, and a model and a RANSAC object per run
+// (one per cylinder or sphere fit, one per box plane) cost 88 of the mug frame's 294 heap
+// allocations (issue 7, "no allocation per frame beyond the output"). tests/plugin_support/test_ransac.cpp checks the sameness against PCL.
 // Include only from a plugin's .cpp.
 #pragma once
 

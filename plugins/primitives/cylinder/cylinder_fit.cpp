@@ -167,8 +167,8 @@ class SeededCylinderModel : public Model {
     return count;
   }
 
-  // RANSAC (pcl::RandomSampleConsensus::computeModel) uses a count only to ask whether it
-  // beats the best so far. With the bound on, a count that cannot is left unfinished: the value
+  // RANSAC (plugin_support::Ransac, as pcl::RandomSampleConsensus) uses a count only to ask
+  // whether it beats the best so far. With the bound on, a count that cannot is left unfinished: the value
   // returned is then at most the best count returned before it (the exact one is too), and any
   // count above that is exact, so every decision of RANSAC stays the same. Off by default; one
   // model serves one sequential RANSAC run (the best so far is the model's state).
