@@ -3,6 +3,7 @@
 // from a plugin's .cpp.
 #pragma once
 
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -11,6 +12,19 @@
 #include "primgrasp/types.h"
 
 namespace primgrasp::plugin_support {
+
+// A fit written over an earlier result, as Primitive::fit_into's contract asks: the type set,
+// the inliers and rmse reset, `steps(out)` run (it sets the status, and on success the
+// parameters, inliers and rmse), and a failed fit's parameters cleared, as a fresh fit leaves
+// them.
+template <typename Steps>
+void fit_over(FitResult& out, std::string_view type, Steps&& steps) {
+  out.model.type.assign(type.data(), type.size());
+  out.model.inliers.clear();
+  out.model.rmse = kNaN;
+  steps(out);
+  if (!out.status.ok()) out.model.params.clear();
+}
 
 class InPlacePrimitive : public Primitive {
  public:

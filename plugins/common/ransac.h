@@ -11,12 +11,35 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <limits>
 
 #include <Eigen/Core>
+#include <pcl/point_cloud.h>
 #include <pcl/sample_consensus/sac_model.h>
 
 namespace primgrasp::plugin_support {
+
+// A PCL sample consensus model (`PclModel`, e.g. pcl::SampleConsensusModelSphere<PointT>) made to
+// be kept per thread and re-pointed at each fit's points, with two changes that leave every
+// RANSAC decision as it was:
+// - PCL seeds its sampler with a constant; restart() reseeds it (the variate generator holds the
+//   engine by reference), so FitContext::seed chooses the samples;
+// - PCL's default constraint (always true) takes the coefficients by value, a heap copy per
+//   hypothesis; this one is the same constraint by reference.
+template <class PclModel>
+class SeededModel : public PclModel {
+ public:
+  explicit SeededModel(const typename PclModel::PointCloudConstPtr& cloud) : PclModel(cloud) {
+    this->custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
+  }
+  // The points at `indices` of the cloud given at construction (its contents may have changed),
+  // sampled from `seed`: the state of a model constructed anew on them.
+  void restart(const pcl::IndicesPtr& indices, std::uint64_t seed) {
+    this->setIndices(indices);
+    this->rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
+  }
+};
 
 template <typename PointT>
 class Ransac {

@@ -33,7 +33,7 @@ class IntentScorer;
 // 3: FitContext::for_comparison and Primitive::complete (a compared fit is completed only
 //    when it wins).
 // 4: Primitive::fit_into and Primitive::surface_distances_into (results written over the
-//    caller's kept buffers).
+//    caller's kept buffers); PrimitiveModel's lookups by std::string_view.
 inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2, kIntentScorer = 3 };

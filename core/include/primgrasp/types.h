@@ -10,6 +10,7 @@
 #include <limits>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -55,10 +56,10 @@ struct PRIMGRASP_EXPORT PrimitiveModel {
   double rmse = kNaN;               // root mean square point-to-surface distance of the inliers, m
 
   // The values of parameter `name`, or nullptr when absent.
-  const std::vector<double>* find(const std::string& name) const;
+  const std::vector<double>* find(std::string_view name) const;
   // Parameter `name` as a scalar / 3-vector; NaN when absent or of another size.
-  double scalar(const std::string& name) const;
-  Eigen::Vector3d vec3(const std::string& name) const;
+  double scalar(std::string_view name) const;
+  Eigen::Vector3d vec3(std::string_view name) const;
   void set(const std::string& name, std::vector<double> values);
   void set(const std::string& name, const Eigen::Vector3d& v);
 };

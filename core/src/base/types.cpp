@@ -4,19 +4,19 @@
 
 namespace primgrasp {
 
-const std::vector<double>* PrimitiveModel::find(const std::string& name) const {
+const std::vector<double>* PrimitiveModel::find(std::string_view name) const {
   for (const NamedParam& p : params) {
     if (p.name == name) return &p.values;
   }
   return nullptr;
 }
 
-double PrimitiveModel::scalar(const std::string& name) const {
+double PrimitiveModel::scalar(std::string_view name) const {
   const std::vector<double>* v = find(name);
   return (v != nullptr && v->size() == 1) ? (*v)[0] : kNaN;
 }
 
-Eigen::Vector3d PrimitiveModel::vec3(const std::string& name) const {
+Eigen::Vector3d PrimitiveModel::vec3(std::string_view name) const {
   const std::vector<double>* v = find(name);
   if (v == nullptr || v->size() != 3) return Eigen::Vector3d::Constant(kNaN);
   return {(*v)[0], (*v)[1], (*v)[2]};

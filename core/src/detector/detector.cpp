@@ -96,12 +96,12 @@ struct Detector::Impl {
     bool takes_part = true;   // compare: false when the primitive gives no distances
     double fit_ms = 0.0, compare_ms = 0.0;
     std::exception_ptr error;  // rethrown in phase C where the serial loop would have met it
-    // All but `fit`, which Primitive::fit_into writes over (kept from frame to frame).
+    // A fresh item but for `fit`, which Primitive::fit_into writes over (kept from frame to
+    // frame).
     void reset() {
-      explained = -1.0;
-      takes_part = true;
-      fit_ms = compare_ms = 0.0;
-      error = nullptr;
+      FitItem fresh;
+      fresh.fit = std::move(fit);
+      *this = std::move(fresh);
     }
   };
 
@@ -210,15 +210,15 @@ struct Detector::Impl {
     object.primitive = std::move(fit.model);
   }
 
-  // detect()'s per-frame bookkeeping, kept per calling thread from frame to frame
-  // (docs/architecture.md, "Buffers across frames"): each frame resets what it uses, and a
-  // buffer allocates again only when a frame has more clusters, objects or points than before.
   // One of detect()'s work items (below).
   struct WorkItem {
     enum Kind { kFilter, kVariation, kFit } kind;
     std::size_t a, b;  // kFilter, kVariation: raw cluster; kFit: object, candidate
   };
 
+  // detect()'s per-frame bookkeeping, kept per calling thread from frame to frame
+  // (docs/architecture.md, "Buffers across frames"): each frame resets what it uses, and a
+  // buffer allocates again only when a frame has more clusters, objects or points than before.
   struct FrameScratch {
     internal::TaskQueue<WorkItem> queue{0};
     internal::ScenePrefix prefix;                       // the raw clusters' vectors reused

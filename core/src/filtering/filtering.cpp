@@ -346,6 +346,7 @@ void fit_all(FilterScratch& s, const float* site_xyz, std::size_t num_sites,
 void filter_cluster(const std::vector<Eigen::Vector3d>& points, const std::vector<int>& indices,
                     const OutlierRemovalOptions& outliers, const SmoothingOptions& smoothing,
                     const Eigen::Vector3d& viewpoint, FilteredCluster& out) {
+  out.id = -1;
   out.points.clear();
   out.normals.clear();
   out.indices.clear();

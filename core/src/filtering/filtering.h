@@ -7,14 +7,14 @@
 #include <Eigen/Core>
 
 #include "primgrasp/options.h"
+#include "primgrasp/types.h"
 
 namespace primgrasp::internal {
 
-struct FilteredCluster {
-  std::vector<Eigen::Vector3d> points;   // all finite
-  std::vector<Eigen::Vector3d> normals;  // unit, toward `viewpoint`; empty when smoothing is off
-  std::vector<int> indices;              // per point, the input index it came from
-};
+// A cluster as filter_cluster leaves it (id -1): points all finite; normals unit, toward
+// `viewpoint`, empty when smoothing is off; indices, per point, the input index it came from.
+// The detector's own Cluster, so that the last pass writes straight into it.
+using FilteredCluster = Cluster;
 
 // `points` (any frame) with their input `indices`. Outlier removal keeps the points with at
 // least min_neighbors others within radius; MLS (order polynomial_order, search_radius)

@@ -90,7 +90,7 @@ void filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std:
                         double& ms_smoothing) {
   struct Scratch {
     std::vector<Eigen::Vector3d> pts;  // the raw cluster in the base frame
-    FilteredCluster kept, smoothed;    // after outlier removal, after MLS
+    FilteredCluster kept;              // after outlier removal
   };
   Scratch& s = thread_scratch<Scratch>();
   const Eigen::Matrix4d& base = prefix.scene.camera_to_base;
@@ -109,13 +109,8 @@ void filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std:
   filter_cluster(pts, idx, config.outlier_removal, no_smoothing, viewpoint, s.kept);
   ms_outliers = ms_since(t1);
   t1 = Clock::now();
-  filter_cluster(s.kept.points, s.kept.indices, no_outliers, config.smoothing, viewpoint,
-                 s.smoothed);
+  filter_cluster(s.kept.points, s.kept.indices, no_outliers, config.smoothing, viewpoint, out);
   ms_smoothing = ms_since(t1);
-  out.id = -1;
-  out.points.assign(s.smoothed.points.begin(), s.smoothed.points.end());
-  out.normals.assign(s.smoothed.normals.begin(), s.smoothed.normals.end());
-  out.indices.assign(s.smoothed.indices.begin(), s.smoothed.indices.end());
 }
 
 Cluster filter_raw_cluster(const PointCloud& cloud, const ScenePrefix& prefix, std::size_t k,

@@ -200,11 +200,9 @@ class BoxPrimitive final : public plugin_support::InPlacePrimitive {
   // Over an earlier result: its parameters' strings and vectors, its inliers and this thread's
   // planes reused (Primitive::fit_into).
   void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
-    out.model.type = type_;
-    out.model.inliers.clear();
-    out.model.rmse = kNaN;
-    out.status = fit_model(cluster, context, out.model);
-    if (!out.status.ok()) out.model.params.clear();  // a failed fit has no parameters
+    plugin_support::fit_over(out, type_, [&](FitResult& r) {
+      r.status = fit_model(cluster, context, r.model);
+    });
   }
 
   // The oriented box a compared fit left out, in the place fit() puts it (after v1).
@@ -300,8 +298,8 @@ class BoxPrimitive final : public plugin_support::InPlacePrimitive {
       }
     }
 
-    // centroid, v0, v1, the oriented box's three, num_planes, three per plane.
-    // 7 + 3 per plane, and room for the oriented box's 3 that complete() adds to a compared fit.
+    // centroid, v0, v1, the oriented box's three, num_planes, three per plane (the oriented
+    // box's room reserved also in a compared fit, for complete() to add them).
     plugin_support::ParamWriter params(model, 10 + 3 * planes.size());
     params.put("centroid", b_c);
     params.put("v0", v0);

@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <limits>
 #include <string>
+#include <string_view>
 #include <utility>
 #include <vector>
 
@@ -81,23 +82,15 @@ std::vector<Grasp> BoxGraspStrategy::generate(const PrimitiveModel& model, const
   };
   std::vector<PlaneView>& planes = thread_scratch<Scratch>().planes;
   planes.clear();
-  // plane_<i>_centroid, _normal, _points, looked up without building a string per name.
-  const auto param = [&](int i, const char* suffix) -> const std::vector<double>* {
-    char name[40];
+  // plane_<i>_centroid, _normal, _points, named in a buffer (no string built per name).
+  char name[40];
+  const auto named = [&](int i, const char* suffix) {
     std::snprintf(name, sizeof name, "plane_%d_%s", i, suffix);
-    for (const NamedParam& p : model.params) {
-      if (p.name == name) return &p.values;
-    }
-    return nullptr;
-  };
-  const auto vec3 = [](const std::vector<double>* v) {
-    return v != nullptr && v->size() == 3 ? Eigen::Vector3d((*v)[0], (*v)[1], (*v)[2])
-                                          : Eigen::Vector3d::Constant(kNaN);
+    return std::string_view(name);
   };
   for (int i = 0; i < static_cast<int>(k); ++i) {
-    const std::vector<double>* points = param(i, "points");
-    PlaneView p{vec3(param(i, "centroid")), vec3(param(i, "normal")),
-                points != nullptr && points->size() == 1 ? (*points)[0] : kNaN};
+    PlaneView p{model.vec3(named(i, "centroid")), model.vec3(named(i, "normal")),
+                model.scalar(named(i, "points"))};
     if (!p.centroid.allFinite() || !p.normal.allFinite() || !std::isfinite(p.points) ||
         p.normal.norm() < 0.5) {
       continue;

@@ -19,23 +19,9 @@
 namespace primgrasp::box {
 namespace {
 
-// PCL's plane model, kept per thread and re-pointed at each plane's candidates (restart). PCL
-// seeds its model's sampler with a constant; this lets FitContext::seed choose it.
-class SeededPlaneModel : public pcl::SampleConsensusModelPlane<pcl::PointXYZ> {
- public:
-  explicit SeededPlaneModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
-      : pcl::SampleConsensusModelPlane<pcl::PointXYZ>(cloud, false) {
-    // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
-    // hypothesis. The same constraint by reference.
-    custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
-  }
-  // The points at `indices` of the cloud given at construction (its contents may have changed),
-  // sampled from `seed`: the state of a model constructed anew on them.
-  void restart(const pcl::IndicesPtr& indices, std::uint64_t seed) {
-    setIndices(indices);
-    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
-  }
-};
+// PCL's plane model, kept per thread and re-pointed at each plane's candidates.
+using SeededPlaneModel =
+    plugin_support::SeededModel<pcl::SampleConsensusModelPlane<pcl::PointXYZ>>;
 
 // Least squares (Sec. IV-B): the plane through the centroid of `inliers` normal to their
 // smallest principal direction.

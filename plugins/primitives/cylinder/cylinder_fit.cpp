@@ -13,6 +13,7 @@
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
 
+#include "common/in_place_primitive.h"
 #include "common/levenberg_marquardt.h"
 #include "common/param_writer.h"
 #include "common/point_budget.h"
@@ -67,9 +68,8 @@ struct FitScratch {
 };
 FitScratch& fit_scratch() { return thread_scratch<FitScratch>(); }
 
-// PCL's cylinder model with three changes that leave every RANSAC decision as it was:
-// - PCL seeds its sample generator with a constant; this reseeds it from FitContext::seed.
-// (And its always-true model constraint takes the coefficients by reference, not by copy.)
+// PCL's cylinder model, seeded and kept per thread (plugin_support::SeededModel), with two more
+// changes that leave every RANSAC decision as it was:
 // - countWithinDistance, where RANSAC spends its time, counts the same points with the same
 //   arithmetic, but visits the points cell by cell (cubes of side `cell`, built once): a cell
 //   whose every point is farther from the cylinder's shell than the distance test allows is
@@ -78,21 +78,15 @@ FitScratch& fit_scratch() { return thread_scratch<FitScratch>(); }
 //   the counts.
 // - With bound_by_best, a count that can no longer beat the best so far stops early (RANSAC only
 //   asks whether it does); bounded_count_keeps_ransac_decisions() checks that.
-class SeededCylinderModel : public Model {
+class SeededCylinderModel : public plugin_support::SeededModel<Model> {
  public:
-  explicit SeededCylinderModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
-      : Model(cloud) {
-    // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
-    // hypothesis. The same constraint by reference.
-    custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
-  }
+  using plugin_support::SeededModel<Model>::SeededModel;
 
   // The points at `indices` of the cloud given at construction (its contents may have changed),
   // sampled from `seed`, in cells of side `cell`: the state of a model constructed anew on them.
   // The model is kept per thread and restarted for each fit (CylinderRansac below).
   void restart(const pcl::IndicesPtr& indices, std::uint64_t seed, double cell) {
-    setIndices(indices);
-    rng_alg_.seed(static_cast<std::uint32_t>(seed ^ (seed >> 32)));
+    plugin_support::SeededModel<Model>::restart(indices, seed);
     build_cells(cell);
   }
 
@@ -709,11 +703,8 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
 
 void fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::uint64_t seed,
                   FitResult& result) {
-  result.model.type = "cylinder";
-  result.model.inliers.clear();
-  result.model.rmse = kNaN;
-  fit_steps(cluster, o, seed, result);
-  if (!result.status.ok()) result.model.params.clear();  // as a failed fit returns it
+  plugin_support::fit_over(result, "cylinder",
+                           [&](FitResult& r) { fit_steps(cluster, o, seed, r); });
 }
 
 FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::uint64_t seed) {

@@ -84,13 +84,5 @@ void find_protrusion(const std::vector<Eigen::Vector3d>& points, const std::vect
   out.found = true;
 }
 
-Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
-                           const std::vector<char>& is_inlier, const Eigen::Vector3d& center,
-                           const Eigen::Vector3d& axis, double radius, double t_min,
-                           double t_max, const CylinderOptions::Protrusion& options) {
-  Protrusion out;
-  find_protrusion(points, is_inlier, center, axis, radius, t_min, t_max, options, out);
-  return out;
-}
 
 }  // namespace primgrasp::cylinder_detail

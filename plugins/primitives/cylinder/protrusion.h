@@ -20,14 +20,10 @@ struct Protrusion {
 // (radius + min_gap, radius + max_reach] and whose projection on the axis, measured from
 // `center`, lies in [t_min, t_max]. They are clustered by Euclidean distance; the biggest
 // cluster with at least min_points points is the protrusion.
-// Into `out` (its points' vector reused), or returned.
+// Into `out` (its points' vector reused).
 void find_protrusion(const std::vector<Eigen::Vector3d>& points, const std::vector<char>& is_inlier,
                      const Eigen::Vector3d& center, const Eigen::Vector3d& axis, double radius,
                      double t_min, double t_max, const CylinderOptions::Protrusion& options,
                      Protrusion& out);
-Protrusion find_protrusion(const std::vector<Eigen::Vector3d>& points,
-                           const std::vector<char>& is_inlier, const Eigen::Vector3d& center,
-                           const Eigen::Vector3d& axis, double radius, double t_min,
-                           double t_max, const CylinderOptions::Protrusion& options);
 
 }  // namespace primgrasp::cylinder_detail

@@ -12,6 +12,7 @@
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/sac_model_sphere.h>
 
+#include "common/in_place_primitive.h"
 #include "common/levenberg_marquardt.h"
 #include "common/param_writer.h"
 #include "common/point_budget.h"
@@ -30,24 +31,9 @@ std::string mm(double metres) {
   return b;
 }
 
-// PCL's sphere model, kept per thread and re-pointed at each fit's points (restart): PCL seeds
-// its sampler with a fixed 12345; re-seeding the protected generator honours FitContext::seed
-// (the variate generator holds it by reference).
-class SeededSphereModel : public pcl::SampleConsensusModelSphere<pcl::PointXYZ> {
- public:
-  explicit SeededSphereModel(const pcl::PointCloud<pcl::PointXYZ>::ConstPtr& cloud)
-      : pcl::SampleConsensusModelSphere<pcl::PointXYZ>(cloud, false) {
-    // PCL's default constraint (always true) takes the coefficients by value: a heap copy per
-    // hypothesis. The same constraint by reference.
-    custom_model_constraints_ = [](const Eigen::VectorXf&) { return true; };
-  }
-  // The points at `indices` of the cloud given at construction (its contents may have changed),
-  // sampled from `seed`: the state of a model constructed anew on them.
-  void restart(const pcl::IndicesPtr& indices, std::uint64_t seed) {
-    setIndices(indices);
-    rng_alg_.seed(static_cast<unsigned>(seed ^ (seed >> 32)));
-  }
-};
+// PCL's sphere model, kept per thread and re-pointed at each fit's points.
+using SeededSphereModel =
+    plugin_support::SeededModel<pcl::SampleConsensusModelSphere<pcl::PointXYZ>>;
 
 // The fit's buffers, kept per thread across fits (fit is const and may run on several threads
 // at once; docs/architecture.md, "Buffers across frames").
@@ -180,18 +166,7 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
 
 void fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& o,
                 std::uint64_t seed, FitResult& out) {
-  out.model.type = "sphere";
-  out.model.inliers.clear();
-  out.model.rmse = kNaN;
-  fit_steps(points, o, seed, out);
-  if (!out.status.ok()) out.model.params.clear();  // as a failed fit returns it
-}
-
-FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& o,
-                     std::uint64_t seed) {
-  FitResult out;
-  fit_sphere(points, o, seed, out);
-  return out;
+  plugin_support::fit_over(out, "sphere", [&](FitResult& r) { fit_steps(points, o, seed, r); });
 }
 
 

@@ -23,11 +23,8 @@ struct SphereFitOptions {
 inline constexpr int kMinPoints = 10;
 
 // model.params: "center" [x, y, z], "radius" [r]. Never throws; non-ok status with a reason.
-// Into `out` over an earlier result (Primitive::fit_into; the same result, its buffers reused),
-// or returned.
+// Into `out` over an earlier result (Primitive::fit_into; the same result, its buffers reused).
 void fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& options,
                 std::uint64_t seed, FitResult& out);
-FitResult fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptions& options,
-                     std::uint64_t seed);
 
 }  // namespace primgrasp::sphere_detail
