@@ -29,7 +29,6 @@ void set_smoke_mode(bool on);
 // repetitions so that `make bench` stays within minutes; the others follow the command line.
 benchmark::internal::Benchmark* configure(benchmark::internal::Benchmark* b, bool slow);
 
-bool has_threads_option();          // DeploymentConfig has a `threads` member
 void register_pipeline_benchmarks();  // bench_pipeline.cpp: end to end, reference, allocations
 void register_stage_benchmarks();     // bench_stages.cpp: one benchmark per stage
 

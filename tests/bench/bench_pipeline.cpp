@@ -87,38 +87,29 @@ void bm_allocations(benchmark::State& state, const SceneSpec* spec) {
   state.counters["output_allocs"] = static_cast<double>(c1.heap - c0.heap);
 }
 
-// The 1 vs 2 thread case needs a threads option. None exists on this commit; when a member
-// `int threads` appears in DeploymentConfig (e.g. from the `speed` work) these overloads pick it
-// up without an edit here. Another name needs one line in set_threads.
-template <class Config>
-auto set_threads(Config& c, int n, int) -> decltype(c.threads = n, bool()) {
-  c.threads = n;
-  return true;
-}
-template <class Config>
-bool set_threads(Config&, int, long) {
-  return false;
-}
-
-// Wall time (CPU time adds the threads up), a detector of its own with `threads` set.
+// Wall time (CPU time adds the threads up), a detector of its own with `threads` set; after one
+// warm-up frame, heap allocations per frame as in steady/allocations.
 void bm_threads(benchmark::State& state, const SceneSpec* spec, int threads) {
   const auto cloud = load_scene(*spec);
   primgrasp::DeploymentConfig config = env().config;
-  set_threads(config, threads, 0);
+  config.threads = threads;
   const primgrasp::Detector detector(config, env().registry);
+  primgrasp::Detection warm = detector.detect(*cloud);
+  benchmark::DoNotOptimize(warm);
+  set_alloc_counting(true);
+  const AllocCounts c0 = alloc_counts();
   for (auto _ : state) {
     primgrasp::Detection d = detector.detect(*cloud);
     benchmark::DoNotOptimize(d);
   }
+  const AllocCounts c1 = alloc_counts();
+  set_alloc_counting(false);
   state.counters["threads"] = threads;
+  state.counters["heap_allocs_per_frame"] =
+      static_cast<double>(c1.heap - c0.heap) / static_cast<double>(state.iterations());
 }
 
 }  // namespace
-
-bool has_threads_option() {
-  primgrasp::DeploymentConfig c;
-  return set_threads(c, 1, 0);
-}
 
 void register_pipeline_benchmarks() {
   for (const SceneSpec& spec : all_scenes()) {
@@ -143,13 +134,9 @@ void register_pipeline_benchmarks() {
                                            bm_allocations, spec), false);
   }
   const SceneSpec* five = find_scene("synth_5obj");
-  if (has_threads_option()) {
-    for (int t : {1, 2}) {
-      configure(benchmark::RegisterBenchmark(("threads/" + std::to_string(t) + "/synth_5obj").c_str(),
-                                             bm_threads, five, t), false)->UseRealTime();
-    }
-  } else {
-    std::printf("skipped: threads/1|2/synth_5obj: DeploymentConfig has no threads option\n");
+  for (int t : {1, 2}) {
+    configure(benchmark::RegisterBenchmark(("threads/" + std::to_string(t) + "/synth_5obj").c_str(),
+                                           bm_threads, five, t), false)->UseRealTime();
   }
 }
 

@@ -121,11 +121,15 @@ int detect_once(const std::string& scene) {
   primgrasp::Detection d = detector.detect(*cloud);
   CALLGRIND_STOP_INSTRUMENTATION;
   const AllocCounts c1 = alloc_counts();
+  { primgrasp::Detection copy = d; benchmark::DoNotOptimize(copy); }  // what the output needs
+  const AllocCounts c2 = alloc_counts();
   set_alloc_counting(false);
-  std::printf("detect-once %s: %zu objects, %.1f ms, %llu heap allocations (%.2f MB)\n",
+  std::printf("detect-once %s: %zu objects, %.1f ms, %llu heap allocations (%.2f MB); a copy of "
+              "the output needs %llu\n",
               scene.c_str(), d.objects.size(), d.total_ms,
               static_cast<unsigned long long>(c1.heap - c0.heap),
-              static_cast<double>(c1.heap_bytes - c0.heap_bytes) / 1e6);
+              static_cast<double>(c1.heap_bytes - c0.heap_bytes) / 1e6,
+              static_cast<unsigned long long>(c2.heap - c1.heap));
   return 0;
 }
 

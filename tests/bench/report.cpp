@@ -279,7 +279,7 @@ int print_summary(const std::vector<RunRecord>& records) {
     std::printf("threads on synth_5obj (wall): 1 thread %.1f ms, 2 threads %.1f ms, speed-up %.2fx\n",
                 t1->real_ms, t2->real_ms, t1->real_ms / t2->real_ms);
   } else {
-    std::printf("threads: not measured (no threads option in DeploymentConfig, or filtered out)\n");
+    std::printf("threads: not measured (filtered out)\n");
   }
   std::printf("bench summary: %zu benchmarks, %d errors\n", names.size(), errors);
   return errors;
@@ -392,8 +392,7 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
        << " ms, 2 threads " << wall(t2) << " ms: " << fmt("%.2fx", x) << " | "
        << (x >= 1.6 ? "met" : "**missed**") << " |\n";
   } else {
-    md << "| 2 threads ≥ 1.6x on the 5-object frame | not measurable: the pipeline has no threads "
-          "option on this commit (no `threads` in DeploymentConfig) | **missed** (not implemented) |\n";
+    md << "| 2 threads ≥ 1.6x on the 5-object frame | not measured (filtered out) | – |\n";
   }
   md << "| evaluation accuracy unchanged | not measured by this harness (the evaluation suite's "
         "figures) | – |\n\n";
@@ -564,9 +563,8 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
         "Sec. III (validation included; validation has no entry point of its own, its time is "
         "the `validate` row of the detector's split). `json_output` is `detection_to_json(d, "
         "true).dump(2)`.\n"
-        "- `threads/1|2/synth_5obj`: registered when DeploymentConfig has a `threads` member "
-        "(detected at compile time, tests/bench/bench_pipeline.cpp); wall time, since CPU time "
-        "adds the threads up. The detector splits the frame into small items, each started as "
+        "- `threads/1|2/synth_5obj`: a detector of its own with `threads: 1` or `2`, one warm-up "
+        "frame; wall time, since CPU time adds the threads up, and heap allocations per frame. The detector splits the frame into small items, each started as "
         "soon as what it needs is done -- per cluster outlier removal and MLS, then its surface "
         "variation; per object, once every MLS and its own surface variation are done, every "
         "compared fit on its own (the alternatives first); per object the decision, completion "

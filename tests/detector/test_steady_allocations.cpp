@@ -35,12 +35,13 @@ objects:
 // k-d tree queries); 326 once the fits' Levenberg-Marquardt ran on ceres::TinySolver and the
 // surface variation's k nearest came from its grid; 27 (a copy of the output: 26) since every
 // stage, fit and RANSAC keeps its buffers per thread and the compared fits write over kept
-// results (Primitive::fit_into; issue 7, docs/architecture.md "Buffers across frames"). The
-// one left is boost's integer_sort in the voxel reduction (its bins, for a cluster of 3000
-// points or more). The bound leaves room for a change of the libraries and is far below what an
-// allocation per point or per RANSAC hypothesis costs (clusters of 1300 and 2300
-// points, up to 1000 hypotheses per RANSAC): such a regression fails it.
-constexpr std::uint64_t kBound = 8;
+// results (Primitive::fit_into; issue 7, docs/architecture.md "Buffers across frames"); 26
+// since the voxel reduction's sort keeps its bins and a failed fit keeps its message and
+// inliers: nothing beyond the output. The bound leaves room for a change of the libraries (one
+// more allocation inside PCL or libstdc++ per call) and is far below what an allocation per
+// point or per RANSAC hypothesis costs (clusters of 1300 and 2300 points, up to 1000
+// hypotheses per RANSAC): such a regression fails it.
+constexpr std::uint64_t kBound = 2;
 
 // The Detection without its measured times.
 nlohmann::json comparable(const Detection& d) {

@@ -2,8 +2,10 @@
 // same Detection, field by field and bit for bit, with 1, 2 and 3 threads. Every work item of
 // the detector computes on one thread in a fixed order and the items are reduced in object
 // order, so no tolerance is needed: any difference is a bug (a seed, a shared buffer, an order).
+#include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -121,6 +123,64 @@ TEST(DetectorThreads, ReusedDetectorsScheduleDoesNotChangeTheDetection) {
     EXPECT_EQ(comparable(detector.detect(scene_cloud(), "threads_scene")), expected)
         << "frame " << frame;
   }
+}
+
+// Two callers on one detector with threads: 2, at once: one frame has the detector's kept
+// helper threads, the other starts its own (docs/architecture.md, Threads); every frame of both
+// must equal a fresh 1-thread detection.
+TEST(DetectorThreads, TwoCallersOnOneDetectorEachGetTheDetection) {
+  const nlohmann::json expected = comparable(detect(1));
+  PluginRegistry registry;
+  DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
+  config.threads = 2;
+  const Detector detector(config, registry);
+  std::vector<nlohmann::json> got[2];
+  auto caller = [&](int c) {
+    for (int frame = 0; frame < 3; ++frame) {
+      got[c].push_back(comparable(detector.detect(scene_cloud(), "threads_scene")));
+    }
+  };
+  std::thread other(caller, 1);
+  caller(0);
+  other.join();
+  for (int c = 0; c < 2; ++c) {
+    ASSERT_EQ(got[c].size(), 3u);
+    for (int frame = 0; frame < 3; ++frame) {
+      EXPECT_EQ(got[c][static_cast<std::size_t>(frame)], expected)
+          << "caller " << c << ", frame " << frame;
+    }
+  }
+}
+
+// The threads of this process (Linux: the entries of /proc/self/task).
+int process_threads() {
+  int n = 0;
+  for ([[maybe_unused]] const auto& e : std::filesystem::directory_iterator("/proc/self/task")) ++n;
+  return n;
+}
+
+// With threads: 2 the detector's helper thread is started by its first frame and kept, the same
+// one for every later frame (so its buffers live on: docs/architecture.md, "Buffers across
+// frames"), until the detector is destroyed; with threads: 1 none is started.
+TEST(DetectorThreads, TheHelperThreadIsKeptFromFrameToFrameUntilTheDetectorGoes) {
+  PluginRegistry registry;
+  DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
+  const int before = process_threads();
+  {
+    const Detector one(config, registry);
+    one.detect(scene_cloud(), "threads_scene");
+    EXPECT_EQ(process_threads(), before);
+  }
+  config.threads = 2;
+  {
+    const Detector detector(config, registry);
+    EXPECT_EQ(process_threads(), before);  // none before the first frame
+    for (int frame = 0; frame < 3; ++frame) {
+      detector.detect(scene_cloud(), "threads_scene");
+      EXPECT_EQ(process_threads(), before + 1) << "frame " << frame;
+    }
+  }
+  EXPECT_EQ(process_threads(), before);  // joined with the detector
 }
 
 TEST(DetectorThreads, BadInputFailsTheSameWayWithTwoThreads) {

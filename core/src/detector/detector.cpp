@@ -4,6 +4,7 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
@@ -87,6 +88,13 @@ struct Detector::Impl {
   // detect() is const and may run on several threads.
   mutable std::mutex cost_mutex;
   mutable std::vector<double> ms_per_point;
+
+  // With threads > 1, the helper threads, kept from frame to frame so that their buffers are
+  // (docs/architecture.md, "Buffers across frames"); started by the first frame that needs
+  // them. One frame uses them at a time: a detect() that finds them busy (another thread's
+  // frame on the same detector) starts threads of its own for its frame, as before.
+  mutable std::mutex pool_mutex;
+  mutable std::unique_ptr<internal::WorkerPool> pool;
 
   // One fit of selection.method compare's candidates, or the band's only fit: the work item of
   // the detector's phase B (below), independent of every other.
@@ -183,14 +191,14 @@ struct Detector::Impl {
                      const FitContext& context, std::vector<FitItem>& items,
                      DetectedObject& object, std::vector<ObjectStageTime>& timings) const {
     int best = 0;
-    FitResult fit;
     if (cands.size() > 1) {
       best = decide(cands, items, object, timings);
-      fit = std::move(items[static_cast<std::size_t>(best)].fit);
-    } else {
-      if (items[0].error) std::rethrow_exception(items[0].error);
-      fit = std::move(items[0].fit);
+    } else if (items[0].error) {
+      std::rethrow_exception(items[0].error);
     }
+    // The winner's slot itself: only a successful model moves into the output, so a fit that
+    // fails every frame keeps its buffers (message, inliers) for the next.
+    FitResult& fit = items[static_cast<std::size_t>(best)].fit;
     const Primitive& primitive = *primitives[static_cast<std::size_t>(cands[best])];
     if (cands.size() > 1 && fit.status.ok()) {  // what only the winner needs
       const auto t0 = Clock::now();
@@ -417,6 +425,15 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
   for (std::size_t r = 0; r < num_raw; ++r) {
     queue.add(kA1 + static_cast<double>(prefix.raw[r].size()), Item{Item::kFilter, r, 0});
   }
+  std::unique_lock<std::mutex> pool_lock;
+  internal::WorkerPool* pool = nullptr;
+  if (threads > 1) {
+    pool_lock = std::unique_lock<std::mutex>(im.pool_mutex, std::try_to_lock);
+    if (pool_lock.owns_lock()) {
+      if (!im.pool) im.pool = std::make_unique<internal::WorkerPool>();
+      pool = im.pool.get();
+    }
+  }
   queue.run(threads, [&](const Item& item) {
     switch (item.kind) {
       case Item::kFilter: {
@@ -465,7 +482,8 @@ Detection Detector::detect(const PointCloud& cloud, const std::string& source_pa
         break;
       }
     }
-  });
+  }, pool);
+  if (pool_lock.owns_lock()) pool_lock.unlock();
   for (const std::exception_ptr& e : errors) {
     if (e) std::rethrow_exception(e);  // the one the serial order meets first
   }

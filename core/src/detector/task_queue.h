@@ -10,6 +10,8 @@
 #include <thread>
 #include <vector>
 
+#include "detector/worker_pool.h"
+
 namespace primgrasp::internal {
 
 // A priority queue of work items (a small copyable Item: what to do, on which cluster) run by
@@ -45,8 +47,10 @@ class TaskQueue {
     ready_.notify_one();
   }
 
+  // `threads` - 1 helpers come from `pool` when given (its threads kept from run to run), else
+  // are started for this run and joined before it returns.
   template <typename Fn>
-  void run(int threads, Fn&& fn) {
+  void run(int threads, Fn&& fn, WorkerPool* pool = nullptr) {
     auto work = [&] {
       std::unique_lock<std::mutex> lock(mutex_);
       for (;;) {
@@ -73,12 +77,18 @@ class TaskQueue {
       // The others may be waiting for this, the last running item: done, or failed.
       ready_.notify_all();
     };
-    std::vector<std::thread> pool;
-    const int workers = std::max(threads, 1);
-    pool.reserve(static_cast<std::size_t>(workers - 1));
-    for (int t = 1; t < workers; ++t) pool.emplace_back(work);
-    work();
-    for (std::thread& t : pool) t.join();
+    const int helpers = std::max(threads, 1) - 1;
+    if (helpers == 0) {
+      work();
+    } else if (pool != nullptr) {  // kept threads (the caller's pool, one run at a time)
+      pool->run(helpers, [](void* w) { (*static_cast<decltype(work)*>(w))(); }, &work);
+    } else {  // threads of this run only
+      std::vector<std::thread> threads_of_run;
+      threads_of_run.reserve(static_cast<std::size_t>(helpers));
+      for (int t = 0; t < helpers; ++t) threads_of_run.emplace_back(work);
+      work();
+      for (std::thread& t : threads_of_run) t.join();
+    }
     if (error_) std::rethrow_exception(error_);
   }
 

@@ -152,18 +152,32 @@ void voxel_grid_centroids(const std::vector<float>& xyz, float leaf,
     unsigned int point;
     bool operator<(const IndexPair& o) const { return idx < o.idx; }
   };
+  using PairIter = std::vector<IndexPair>::iterator;
   struct CentroidScratch {
-    std::vector<IndexPair> pairs;  // reused across calls
+    std::vector<IndexPair> pairs;     // reused across calls
+    std::vector<PairIter> bin_cache;  // integer_sort's bins, reused across calls
   };
-  std::vector<IndexPair>& pairs = thread_scratch<CentroidScratch>().pairs;
+  CentroidScratch& s = thread_scratch<CentroidScratch>();
+  std::vector<IndexPair>& pairs = s.pairs;
   pairs.clear();
   for (std::size_t i = 0; i < n; ++i) {
     pairs.push_back({voxels.index(xyz.data() + 3 * i), static_cast<unsigned int>(i)});
   }
-  boost::sort::spreadsort::integer_sort(pairs.begin(), pairs.end(),
-                                        [](const IndexPair& x, unsigned offset) {
-                                          return x.idx >> offset;
-                                        });
+  const auto shift = [](const IndexPair& x, unsigned offset) { return x.idx >> offset; };
+  // boost::sort::spreadsort::integer_sort(pairs.begin(), pairs.end(), shift), step for step,
+  // with its bin cache kept instead of allocated per call: below min_sort_size pdqsort, else
+  // the recursion integer_sort starts for a key that fits a size_t, with the same constants.
+  // (The recursion only grows the cache and writes every bin before it reads it.)
+  namespace ss = boost::sort::spreadsort::detail;
+  if (pairs.size() < static_cast<std::size_t>(ss::min_sort_size)) {
+    boost::sort::pdqsort(pairs.begin(), pairs.end());
+  } else {
+    std::size_t bin_sizes[1 << ss::max_finishing_splits];
+    ss::spreadsort_rec<PairIter, unsigned, decltype(shift), std::size_t,
+                       ss::int_log_mean_bin_size, ss::int_log_min_split_count,
+                       ss::int_log_finishing_count>(pairs.begin(), pairs.end(), s.bin_cache, 0,
+                                                    bin_sizes, shift);
+  }
   for (std::size_t first = 0; first < pairs.size();) {
     std::size_t last = first + 1;
     while (last < pairs.size() && pairs[last].idx == pairs[first].idx) ++last;

@@ -52,6 +52,7 @@ struct DecompositionScratch {
   pcl::PointCloud<pcl::PointXYZ>::Ptr cloud = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   std::vector<int> budget, remaining, inliers, rest;
   std::vector<char> sampled;
+  std::vector<Plane> spare;  // planes cut from an earlier answer, their inlier vectors kept
   pcl::IndicesPtr candidates = std::make_shared<pcl::Indices>();
   SeededPlaneModel model{cloud};
   plugin_support::Ransac<pcl::PointXYZ> ransac;
@@ -62,7 +63,7 @@ struct DecompositionScratch {
 Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOptions& options,
                         std::uint64_t seed, std::vector<Plane>& planes) {
   // Written over the entries `planes` already holds (their inlier vectors kept), then cut to
-  // the count found.
+  // the count found; the planes cut are kept aside for a later call that finds more.
   std::size_t found = 0;
   const std::size_t n = points.size();
   // Work relative to the centroid: float coordinates then keep sub-micrometre precision.
@@ -131,7 +132,14 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
     }
     if (!ok || inliers.size() < min_points) break;
 
-    if (found == planes.size()) planes.emplace_back();
+    if (found == planes.size()) {
+      if (s.spare.empty()) {
+        planes.emplace_back();
+      } else {
+        planes.push_back(std::move(s.spare.back()));
+        s.spare.pop_back();
+      }
+    }
     Plane& plane = planes[found++];
     plane.normal = normal;
     plane.inliers.assign(inliers.begin(), inliers.end());  // ascending: `remaining` is
@@ -147,7 +155,10 @@ Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOpt
     remaining.assign(rest.begin(), rest.end());  // not swap: each buffer keeps its capacity
   }
 
-  planes.resize(found);
+  while (planes.size() > found) {
+    s.spare.push_back(std::move(planes.back()));
+    planes.pop_back();
+  }
   if (planes.empty()) {
     return Status::Error(Status::Code::kNoModel,
                          "no plane with at least " + std::to_string(min_points) + " of " +

@@ -18,6 +18,7 @@
 #include "common/param_writer.h"
 #include "common/point_budget.h"
 #include "common/ransac.h"
+#include "common/status_writer.h"
 #include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
@@ -466,15 +467,10 @@ double arc_coverage_deg(const std::vector<Eigen::Vector3d>& pts, const std::vect
                                                            [](int n) { return n > 0; }));
 }
 
-Status error(Status::Code code, const std::string& msg) {
-  return Status::Error(code, "cylinder: " + msg);
-}
-
-std::string fmt(const char* f, double a, double b = 0.0) {
-  char buf[160];
-  std::snprintf(buf, sizeof(buf), f, a, b);
-  return buf;
-}
+// Every failure message starts so; written over the result's status in place
+// (plugin_support::set_failure).
+constexpr const char* kFailure = "cylinder: ";
+using plugin_support::set_failure;
 
 }  // namespace
 
@@ -487,19 +483,19 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   const std::vector<Eigen::Vector3d>& pts = cluster.points;
   const std::size_t n = pts.size();
   if (n == 0) {
-    result.status = error(Status::Code::kInvalidInput, "empty cluster");
+    set_failure(result.status, Status::Code::kInvalidInput, kFailure, "empty cluster");
     return;
   }
   for (const Eigen::Vector3d& p : pts) {
     if (!p.allFinite()) {
-      result.status = error(Status::Code::kInvalidInput, "cluster has a non-finite point");
+      set_failure(result.status, Status::Code::kInvalidInput, kFailure,
+                  "cluster has a non-finite point");
       return;
     }
   }
   if (n < static_cast<std::size_t>(kMinPoints)) {
-    result.status = error(Status::Code::kDegenerate,
-                          std::to_string(n) + " points, need at least " +
-                              std::to_string(kMinPoints));
+    set_failure(result.status, Status::Code::kDegenerate, kFailure, "%zu points, need at least %d",
+                n, kMinPoints);
     return;
   }
 
@@ -512,9 +508,9 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   cov /= static_cast<double>(n);
   const Eigen::Vector3d ev = Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d>(cov).eigenvalues();
   if (!(std::sqrt(std::max(ev[1], 0.0)) > 0.5 * o.distance_threshold)) {
-    result.status = error(Status::Code::kDegenerate,
-                          fmt("points are collinear (second extent %.4f m, need > %.4f m)",
-                              std::sqrt(std::max(ev[1], 0.0)), 0.5 * o.distance_threshold));
+    set_failure(result.status, Status::Code::kDegenerate, kFailure,
+                "points are collinear (second extent %.4f m, need > %.4f m)",
+                std::sqrt(std::max(ev[1], 0.0)), 0.5 * o.distance_threshold);
     return;
   }
 
@@ -554,9 +550,8 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
     }
   }
   if (usable.size() < static_cast<std::size_t>(kMinPoints)) {
-    result.status = error(Status::Code::kDegenerate,
-                          std::to_string(usable.size()) + " points with a normal, need at least " +
-                              std::to_string(kMinPoints));
+    set_failure(result.status, Status::Code::kDegenerate, kFailure,
+                "%zu points with a normal, need at least %d", usable.size(), kMinPoints);
     return;
   }
 
@@ -575,9 +570,9 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   model.setRadiusLimits(o.radius_min, o.radius_max);
   model.bound_by_best(true);
   if (!r.ransac.compute(model, o.distance_threshold, o.max_iterations)) {
-    result.status = error(Status::Code::kNoModel,
-                          fmt("RANSAC found no cylinder with radius in [%.3f, %.3f] m",
-                              o.radius_min, o.radius_max));
+    set_failure(result.status, Status::Code::kNoModel, kFailure,
+                "RANSAC found no cylinder with radius in [%.3f, %.3f] m", o.radius_min,
+                o.radius_max);
     return;
   }
   const Eigen::VectorXf& coeff = r.ransac.coefficients();
@@ -585,7 +580,8 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   Cyl c{coeff.head<3>().cast<double>(), coeff.segment<3>(3).cast<double>(),
         static_cast<double>(coeff[6])};
   if (!c.finite() || !(c.axis.norm() > 0.5) || ransac_inliers.size() < 7) {
-    result.status = error(Status::Code::kNoModel, "RANSAC returned no usable cylinder");
+    set_failure(result.status, Status::Code::kNoModel, kFailure,
+                "RANSAC returned no usable cylinder");
     return;
   }
   c.axis.normalize();
@@ -598,7 +594,8 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   inliers.assign(ransac_inliers.begin(), ransac_inliers.end());
   for (int round = 0; round < 2; ++round) {
     if (!refine(pts, inliers, o, c)) {
-      result.status = error(Status::Code::kInternal, "Levenberg-Marquardt refinement failed");
+      set_failure(result.status, Status::Code::kInternal, kFailure,
+                  "Levenberg-Marquardt refinement failed");
       return;
     }
     collect_inliers(pts, *normals, c, o.distance_threshold, sample_points, inliers);
@@ -610,39 +607,42 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   // The plugin's acceptance on every point: enough inliers, enough of the cluster on the closed
   // cylinder, wall or cap (on_solid_count: counting the wall alone rejected every short tin or
   // bowl, synthetic Ø90-160 x 40-80 mm: 25-37% wall), and enough of the circumference.
+  // The verdict goes into result.status (ok or why not); true when accepted.
   auto accept = [&](const Cyl& h, std::vector<int>& in) {
     collect_inliers(pts, *normals, h, o.distance_threshold, all, in);
     if (in.size() < static_cast<std::size_t>(kMinPoints)) {
-      return error(Status::Code::kNoModel, std::to_string(in.size()) +
-                                               " inliers after refinement, need " +
-                                               std::to_string(kMinPoints));
+      set_failure(result.status, Status::Code::kNoModel, kFailure,
+                  "%zu inliers after refinement, need %d", in.size(), kMinPoints);
+      return false;
     }
     const double ratio =
         static_cast<double>(on_solid_count(pts, h, o.distance_threshold, all, in)) /
         static_cast<double>(n);
     if (ratio < o.min_inlier_ratio) {
-      return error(Status::Code::kNoModel,
-                   fmt("%.0f%% of the points are on the cylinder (wall or cap), need %.0f%%",
-                       100 * ratio, 100 * o.min_inlier_ratio));
+      set_failure(result.status, Status::Code::kNoModel, kFailure,
+                  "%.0f%% of the points are on the cylinder (wall or cap), need %.0f%%",
+                  100 * ratio, 100 * o.min_inlier_ratio);
+      return false;
     }
     const double arc = arc_coverage_deg(pts, in, h);
     if (arc < o.min_arc_deg) {
-      return error(Status::Code::kNoModel,
-                   fmt("inliers cover %.0f deg of the circumference, need %.0f deg", arc,
-                       o.min_arc_deg));
+      set_failure(result.status, Status::Code::kNoModel, kFailure,
+                  "inliers cover %.0f deg of the circumference, need %.0f deg", arc,
+                  o.min_arc_deg);
+      return false;
     }
-    return Status::Ok();
+    plugin_support::set_ok(result.status);
+    return true;
   };
-  result.status = accept(c, inliers);
-  if (!result.status.ok()) return;
+  if (!accept(c, inliers)) return;
   // The other hypotheses only improve the description of a cylinder the plugin accepted; they
   // never accept a cluster it rejected (a box's two faces hold a large circle, and the box's own
   // solid is not always the better description). Kept only if accepted too.
   const Cyl ransac_lm = c;
   best_hypothesis(pts, *normals, o, sample_points, c);
-  if (!accept(c, inliers).ok()) {
+  if (!accept(c, inliers)) {
     c = ransac_lm;
-    result.status = accept(c, inliers);
+    accept(c, inliers);
   }
 
   // Axis sign: up when upright; for a lateral cylinder its horizontal part points to +X
@@ -679,7 +679,7 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
 
   PrimitiveModel& m = result.model;
   if (!(c_c.allFinite() && std::isfinite(c_h) && std::isfinite(rmse))) {
-    result.status = error(Status::Code::kInternal, "non-finite model");
+    set_failure(result.status, Status::Code::kInternal, kFailure, "non-finite model");
     return;
   }
   // In place over an earlier model's entries (Primitive::fit_into), in the documented order.
@@ -696,7 +696,7 @@ void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t s
   params.finish();
   m.inliers.assign(inliers.begin(), inliers.end());
   m.rmse = rmse;
-  result.status = Status::Ok();
+  plugin_support::set_ok(result.status);
 }
 
 }  // namespace

@@ -17,19 +17,17 @@
 #include "common/param_writer.h"
 #include "common/point_budget.h"
 #include "common/ransac.h"
+#include "common/status_writer.h"
 #include "primgrasp/thread_scratch.h"
 #include "sphere_residuals.h"
 
 namespace primgrasp::sphere_detail {
 namespace {
 
-Status error(Status::Code code, const std::string& message) { return Status::Error(code, message); }
-
-std::string mm(double metres) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.1f mm", metres * 1000.0);
-  return b;
-}
+// Failures are written over the result's status in place, without a prefix (the detector's
+// reason names the fit).
+using plugin_support::set_failure;
+constexpr const char* kFailure = "";
 
 // PCL's sphere model, kept per thread and re-pointed at each fit's points.
 using SeededSphereModel =
@@ -55,14 +53,14 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
                std::uint64_t seed, FitResult& out) {
   const int n = static_cast<int>(points.size());
   if (n < kMinPoints) {
-    out.status = error(Status::Code::kDegenerate, std::to_string(n) + " points, need at least " +
-                                                      std::to_string(kMinPoints));
+    set_failure(out.status, Status::Code::kDegenerate, kFailure, "%d points, need at least %d", n,
+                kMinPoints);
     return;
   }
   Eigen::Vector3d mean = Eigen::Vector3d::Zero();
   for (int i = 0; i < n; ++i) {
     if (!points[i].allFinite()) {
-      out.status = error(Status::Code::kInvalidInput, "point " + std::to_string(i) + " is not finite");
+      set_failure(out.status, Status::Code::kInvalidInput, kFailure, "point %d is not finite", i);
       return;
     }
     mean += points[i];
@@ -80,11 +78,13 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
   // noisy near-degenerate clusters fail the radius limits or the inlier ratio below.
   constexpr double kMinSpread = 1e-5;
   if (ev[1] < kMinSpread) {
-    out.status = error(Status::Code::kDegenerate, "points are collinear (or coincident); a sphere needs a surface");
+    set_failure(out.status, Status::Code::kDegenerate, kFailure,
+                "points are collinear (or coincident); a sphere needs a surface");
     return;
   }
   if (ev[0] < kMinSpread) {
-    out.status = error(Status::Code::kDegenerate, "points are coplanar; a sphere needs depth");
+    set_failure(out.status, Status::Code::kDegenerate, kFailure,
+                "points are coplanar; a sphere needs depth");
     return;
   }
 
@@ -107,8 +107,9 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
   plugin_support::Ransac<pcl::PointXYZ>& ransac = scratch.ransac;
   if (!ransac.compute(model, o.distance_threshold, o.max_iterations) ||
       ransac.inliers().size() < 4) {
-    out.status = error(Status::Code::kNoModel, "RANSAC found no sphere with radius in [" +
-                                                   mm(o.radius_min) + ", " + mm(o.radius_max) + "]");
+    set_failure(out.status, Status::Code::kNoModel, kFailure,
+                "RANSAC found no sphere with radius in [%.1f mm, %.1f mm]", 1000.0 * o.radius_min,
+                1000.0 * o.radius_max);
     return;
   }
   const Eigen::VectorXf& coeff = ransac.coefficients();
@@ -129,7 +130,8 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
   const Eigen::Vector3d center = x.head<3>();
   const double radius = x[3];
   if (!solved || !center.allFinite() || !std::isfinite(radius)) {
-    out.status = error(Status::Code::kInternal, "sphere refinement gave a non-finite sphere");
+    set_failure(out.status, Status::Code::kInternal, kFailure,
+                "sphere refinement gave a non-finite sphere");
     return;
   }
 
@@ -146,11 +148,11 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
   out.model.inliers.assign(kept.begin(), kept.end());
   const double ratio = static_cast<double>(out.model.inliers.size()) / n;
   if (out.model.inliers.size() < 4 || ratio < o.min_inlier_ratio) {
-    char b[160];
-    std::snprintf(b, sizeof b, "only %.0f%% of the points within %s of the best sphere (r = %s), need %.0f%%",
-                  100.0 * ratio, mm(o.distance_threshold).c_str(), mm(radius).c_str(),
-                  100.0 * o.min_inlier_ratio);
-    out.status = error(Status::Code::kNoModel, b);
+    set_failure(out.status, Status::Code::kNoModel, kFailure,
+                "only %.0f%% of the points within %.1f mm of the best sphere (r = %.1f mm), need "
+                "%.0f%%",
+                100.0 * ratio, 1000.0 * o.distance_threshold, 1000.0 * radius,
+                100.0 * o.min_inlier_ratio);
     return;
   }
   // Written in place (not PrimitiveModel::set: the core does not export it, types.h).
@@ -159,7 +161,7 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
   params.put("radius", {radius});
   params.finish();
   out.model.rmse = std::sqrt(sq / out.model.inliers.size());
-  out.status = Status::Ok();
+  plugin_support::set_ok(out.status);
 }
 
 }  // namespace
