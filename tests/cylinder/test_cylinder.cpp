@@ -17,7 +17,6 @@
 #include "cylinder.h"
 #include "cylinder_residuals.h"
 #include "jacobian_check.h"
-#include "model_params.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
@@ -27,10 +26,6 @@
 namespace primgrasp {
 namespace {
 
-using cylinder_detail::add_param;
-using cylinder_detail::find_param;
-using cylinder_detail::scalar_param;
-using cylinder_detail::vec3_param;
 using testing::HandleSpec;
 using testing::SampleOptions;
 using testing::sample_cylinder;
@@ -132,19 +127,19 @@ TEST_F(CylinderTest, UprightCanParameters) {
       const PrimitiveModel& m = fit.model;
       EXPECT_EQ(m.type, "cylinder");
       expect_all_finite(m);
-      EXPECT_LE(angle_deg(vec3_param(m, "axis"), Eigen::Vector3d::UnitZ()), kAxisTolDeg);  // up
-      EXPECT_NEAR(scalar_param(m, "radius"), s.r, kRadiusTol);
-      EXPECT_NEAR(scalar_param(m, "height"), s.h, kHeightTol);
-      EXPECT_LE((vec3_param(m, "point") - center).norm(), kCenterTol);
-      w.axis_deg = std::max(w.axis_deg, angle_deg(vec3_param(m, "axis"), Eigen::Vector3d::UnitZ()));
-      w.radius = std::max(w.radius, std::abs(scalar_param(m, "radius") - s.r));
-      w.height = std::max(w.height, std::abs(scalar_param(m, "height") - s.h));
-      w.center = std::max(w.center, (vec3_param(m, "point") - center).norm());
+      EXPECT_LE(angle_deg(m.vec3("axis"), Eigen::Vector3d::UnitZ()), kAxisTolDeg);  // up
+      EXPECT_NEAR(m.scalar("radius"), s.r, kRadiusTol);
+      EXPECT_NEAR(m.scalar("height"), s.h, kHeightTol);
+      EXPECT_LE((m.vec3("point") - center).norm(), kCenterTol);
+      w.axis_deg = std::max(w.axis_deg, angle_deg(m.vec3("axis"), Eigen::Vector3d::UnitZ()));
+      w.radius = std::max(w.radius, std::abs(m.scalar("radius") - s.r));
+      w.height = std::max(w.height, std::abs(m.scalar("height") - s.h));
+      w.center = std::max(w.center, (m.vec3("point") - center).norm());
       w.rmse = std::max(w.rmse, m.rmse);
-      EXPECT_EQ(scalar_param(m, "upright"), 1.0);
-      EXPECT_EQ(scalar_param(m, "protrusion"), 0.0);  // a plain can
-      EXPECT_TRUE(vec3_param(m, "protrusion_direction").isZero());
-      EXPECT_TRUE(find_param(m, "protrusion_points")->empty());
+      EXPECT_EQ(m.scalar("upright"), 1.0);
+      EXPECT_EQ(m.scalar("protrusion"), 0.0);  // a plain can
+      EXPECT_TRUE(m.vec3("protrusion_direction").isZero());
+      EXPECT_TRUE(m.find("protrusion_points")->empty());
       EXPECT_LT(m.rmse, 2 * pose.noise + 0.0005);  // noise plus sampling of the surface
       EXPECT_GE(m.inliers.size(), 0.4 * c.points.size());
     }
@@ -168,19 +163,19 @@ TEST_F(CylinderTest, LateralCanParameters) {
       ASSERT_TRUE(fit.status.ok()) << fit.status.message;
       const PrimitiveModel& m = fit.model;
       expect_all_finite(m);
-      const Eigen::Vector3d a = vec3_param(m, "axis");
+      const Eigen::Vector3d a = m.vec3("axis");
       EXPECT_LE(line_angle_deg(a, axis), kAxisTolDeg);
       EXPECT_GE(a.x(), -std::sin(kAxisTolDeg * kDeg));  // documented sign: horizontal part to +X
-      EXPECT_NEAR(scalar_param(m, "radius"), s.r, kRadiusTol);
-      EXPECT_NEAR(scalar_param(m, "height"), s.h, kHeightTol);
-      EXPECT_LE((vec3_param(m, "point") - center).norm(), kCenterTol);
+      EXPECT_NEAR(m.scalar("radius"), s.r, kRadiusTol);
+      EXPECT_NEAR(m.scalar("height"), s.h, kHeightTol);
+      EXPECT_LE((m.vec3("point") - center).norm(), kCenterTol);
       w.axis_deg = std::max(w.axis_deg, line_angle_deg(a, axis));
-      w.radius = std::max(w.radius, std::abs(scalar_param(m, "radius") - s.r));
-      w.height = std::max(w.height, std::abs(scalar_param(m, "height") - s.h));
-      w.center = std::max(w.center, (vec3_param(m, "point") - center).norm());
+      w.radius = std::max(w.radius, std::abs(m.scalar("radius") - s.r));
+      w.height = std::max(w.height, std::abs(m.scalar("height") - s.h));
+      w.center = std::max(w.center, (m.vec3("point") - center).norm());
       w.rmse = std::max(w.rmse, m.rmse);
-      EXPECT_EQ(scalar_param(m, "upright"), 0.0);
-      EXPECT_EQ(scalar_param(m, "protrusion"), 0.0);
+      EXPECT_EQ(m.scalar("upright"), 0.0);
+      EXPECT_EQ(m.scalar("protrusion"), 0.0);
     }
   }
   w.print("lateral cans");
@@ -243,7 +238,7 @@ TEST_F(CylinderTest, TaperedTubKeepsItsLidOnTheCap) {
     const Cluster c = sample_tapered_tub({0.05, -0.02}, 0.06, 0.07, 0.06, o);
     const FitResult fit = cylinder->fit(c, context);
     ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-    const double axis = angle_deg(vec3_param(fit.model, "axis"), Eigen::Vector3d::UnitZ());
+    const double axis = angle_deg(fit.model.vec3("axis"), Eigen::Vector3d::UnitZ());
     const std::vector<double> d = cylinder->surface_distances(fit.model, c.points);
     ASSERT_EQ(d.size(), c.points.size());
     const auto within = std::count_if(d.begin(), d.end(), [](double v) { return v <= 0.005; });
@@ -264,23 +259,23 @@ TEST_F(CylinderTest, MugHandleIsAProtrusion) {
     ASSERT_TRUE(fit.status.ok()) << fit.status.message;
     const PrimitiveModel& m = fit.model;
     expect_all_finite(m);
-    EXPECT_LE(angle_deg(vec3_param(m, "axis"), Eigen::Vector3d::UnitZ()), kAxisTolDeg);
-    EXPECT_NEAR(scalar_param(m, "radius"), 0.04, kRadiusTol);
-    EXPECT_NEAR(scalar_param(m, "height"), 0.10, kHeightTol);
-    ASSERT_EQ(scalar_param(m, "protrusion"), 1.0);
+    EXPECT_LE(angle_deg(m.vec3("axis"), Eigen::Vector3d::UnitZ()), kAxisTolDeg);
+    EXPECT_NEAR(m.scalar("radius"), 0.04, kRadiusTol);
+    EXPECT_NEAR(m.scalar("height"), 0.10, kHeightTol);
+    ASSERT_EQ(m.scalar("protrusion"), 1.0);
     const Eigen::Vector3d handle = yaw_rotation(pose.yaw_deg * kDeg) * Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d dir = vec3_param(m, "protrusion_direction");
+    const Eigen::Vector3d dir = m.vec3("protrusion_direction");
     EXPECT_NEAR(dir.norm(), 1.0, 1e-9);
-    EXPECT_NEAR(dir.dot(vec3_param(m, "axis")), 0.0, 1e-9);
+    EXPECT_NEAR(dir.dot(m.vec3("axis")), 0.0, 1e-9);
     EXPECT_LE(angle_deg(dir, handle), kHandleTolDeg);
-    w.axis_deg = std::max(w.axis_deg, angle_deg(vec3_param(m, "axis"), Eigen::Vector3d::UnitZ()));
-    w.radius = std::max(w.radius, std::abs(scalar_param(m, "radius") - 0.04));
-    w.height = std::max(w.height, std::abs(scalar_param(m, "height") - 0.10));
-    w.center = std::max(w.center, (vec3_param(m, "point") - Eigen::Vector3d(0, 0, 0.05)).norm());
+    w.axis_deg = std::max(w.axis_deg, angle_deg(m.vec3("axis"), Eigen::Vector3d::UnitZ()));
+    w.radius = std::max(w.radius, std::abs(m.scalar("radius") - 0.04));
+    w.height = std::max(w.height, std::abs(m.scalar("height") - 0.10));
+    w.center = std::max(w.center, (m.vec3("point") - Eigen::Vector3d(0, 0, 0.05)).norm());
     w.handle_deg = std::max(w.handle_deg, angle_deg(dir, handle));
     w.rmse = std::max(w.rmse, m.rmse);
     // The protrusion points are handle points: outside the body.
-    const std::vector<double>& pts = *find_param(m, "protrusion_points");
+    const std::vector<double>& pts = *m.find("protrusion_points");
     ASSERT_GE(pts.size(), 30u);
     for (double idx : pts) {
       const Eigen::Vector3d p = c.points.at(static_cast<std::size_t>(idx));
@@ -300,13 +295,13 @@ TEST_F(CylinderTest, GraspsLateralIsTopOnly) {
   const Grasp& top = g.front();
   EXPECT_EQ(top.kind, GraspKind::kTop);
   expect_grasp_sane(top, robot->max_opening());
-  const Eigen::Vector3d c_c = vec3_param(fit.model, "point");
-  EXPECT_TRUE(top.g_p.isApprox(c_c + scalar_param(fit.model, "radius") * Eigen::Vector3d::UnitZ(), 1e-9));
+  const Eigen::Vector3d c_c = fit.model.vec3("point");
+  EXPECT_TRUE(top.g_p.isApprox(c_c + fit.model.scalar("radius") * Eigen::Vector3d::UnitZ(), 1e-9));
   // The fingers close across the axis, horizontally (c_perp of Table III).
   const Eigen::Vector3d closing = (top.g2 - top.g1).normalized();
   EXPECT_LE(90.0 - line_angle_deg(closing, axis), kAxisTolDeg);
   EXPECT_NEAR(closing.z(), 0.0, 1e-9);
-  EXPECT_NEAR(top.object_width, 2 * scalar_param(fit.model, "radius"), 1e-12);
+  EXPECT_NEAR(top.object_width, 2 * fit.model.scalar("radius"), 1e-12);
   EXPECT_TRUE(top.fits_gripper);
 }
 
@@ -316,8 +311,8 @@ TEST_F(CylinderTest, GraspsUprightAreSideAndTop) {
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
   const std::vector<Grasp> g = cylinder->grasp_strategy().generate(fit.model, c, *robot);
   ASSERT_EQ(labels(g), (std::set<std::string>{"side", "top"}));
-  const Eigen::Vector3d c_c = vec3_param(fit.model, "point");
-  const double r = scalar_param(fit.model, "radius"), h = scalar_param(fit.model, "height");
+  const Eigen::Vector3d c_c = fit.model.vec3("point");
+  const double r = fit.model.scalar("radius"), h = fit.model.scalar("height");
   const Grasp* side = find_label(g, "side");
   const Grasp* top = find_label(g, "top");
   EXPECT_EQ(side->kind, GraspKind::kSide);
@@ -346,14 +341,14 @@ TEST_F(CylinderTest, GraspsMugSideIsAwayFromHandle) {
     EXPECT_EQ(side->kind, GraspKind::kSide);
     expect_grasp_sane(*side, robot->max_opening());
     const Eigen::Vector3d handle = yaw_rotation(yaw * kDeg) * Eigen::Vector3d::UnitX();
-    const Eigen::Vector3d c_c = vec3_param(fit.model, "point");
+    const Eigen::Vector3d c_c = fit.model.vec3("point");
     // g_p on the far side from the handle, on the surface.
     const Eigen::Vector3d off = side->g_p - c_c;
-    EXPECT_NEAR(off.norm(), scalar_param(fit.model, "radius"), 1e-9);
+    EXPECT_NEAR(off.norm(), fit.model.scalar("radius"), 1e-9);
     EXPECT_GE(angle_deg(off, handle), 180.0 - kHandleTolDeg);
     // The closing direction is horizontal and across the handle direction.
     const Eigen::Vector3d closing = (side->g2 - side->g1).normalized();
-    EXPECT_NEAR(closing.dot(vec3_param(fit.model, "protrusion_direction")), 0.0, 1e-9);
+    EXPECT_NEAR(closing.dot(fit.model.vec3("protrusion_direction")), 0.0, 1e-9);
     EXPECT_LE(line_angle_deg(closing, Eigen::Vector3d::UnitZ()), 90.0);
     EXPECT_GE(line_angle_deg(closing, Eigen::Vector3d::UnitZ()), 90.0 - kAxisTolDeg);
   }
@@ -375,16 +370,16 @@ TEST_F(CylinderTest, GraspsWideUprightIsPinch) {
   const Cluster c = bowl(Eigen::Vector3d::UnitZ(), {0, 0, 0.035});
   const FitResult fit = cylinder->fit(c, context);
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  EXPECT_NEAR(scalar_param(fit.model, "radius"), 0.06, kRadiusTol);
-  ASSERT_GT(scalar_param(fit.model, "radius"), robot->max_opening() / 2);
+  EXPECT_NEAR(fit.model.scalar("radius"), 0.06, kRadiusTol);
+  ASSERT_GT(fit.model.scalar("radius"), robot->max_opening() / 2);
   const std::vector<Grasp> g = cylinder->grasp_strategy().generate(fit.model, c, *robot);
   ASSERT_EQ(labels(g), (std::set<std::string>{"pinch"}));
   const Grasp& pinch = g.front();
   EXPECT_EQ(pinch.kind, GraspKind::kPinch);
   expect_grasp_sane(pinch, robot->max_opening());
-  const Eigen::Vector3d c_c = vec3_param(fit.model, "point");
-  const Eigen::Vector3d expected = c_c + scalar_param(fit.model, "radius") * Eigen::Vector3d::UnitY() +
-                                   scalar_param(fit.model, "height") / 2 * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d c_c = fit.model.vec3("point");
+  const Eigen::Vector3d expected = c_c + fit.model.scalar("radius") * Eigen::Vector3d::UnitY() +
+                                   fit.model.scalar("height") / 2 * Eigen::Vector3d::UnitZ();
   EXPECT_TRUE(pinch.g_p.isApprox(expected, 1e-9));
   EXPECT_TRUE((pinch.g2 - pinch.g1).normalized().isApprox(Eigen::Vector3d::UnitY(), 1e-9));
   EXPECT_NEAR(pinch.object_width, 0.01, 1e-12);  // the default pinch_wall
@@ -440,11 +435,11 @@ TEST_F(CylinderTest, DegenerateClusters) {
 TEST_F(CylinderTest, StrategyRejectsUnusableModel) {
   PrimitiveModel m;
   m.type = "cylinder";
-  add_param(m, "axis", Eigen::Vector3d(kNaN, 0, 1));
-  add_param(m, "point", Eigen::Vector3d::Zero());
-  add_param(m, "radius", std::vector<double>{0.03});
-  add_param(m, "height", std::vector<double>{0.1});
-  add_param(m, "upright", std::vector<double>{1});
+  m.set("axis", Eigen::Vector3d(kNaN, 0, 1));
+  m.set("point", Eigen::Vector3d::Zero());
+  m.set("radius", std::vector<double>{0.03});
+  m.set("height", std::vector<double>{0.1});
+  m.set("upright", std::vector<double>{1});
   EXPECT_TRUE(cylinder->grasp_strategy().generate(m, Cluster{}, *robot).empty());
 }
 
@@ -465,7 +460,7 @@ TEST_F(CylinderTest, Deterministic) {
   other.seed = 12345;
   const FitResult d = cylinder->fit(c, other);
   ASSERT_TRUE(d.status.ok());
-  EXPECT_NEAR(scalar_param(d.model, "radius"), scalar_param(a.model, "radius"), 0.001);
+  EXPECT_NEAR(d.model.scalar("radius"), a.model.scalar("radius"), 0.001);
 }
 
 // The point budget (ransac.max_points, default 2000): on a mug sampled at 1 mm (~12000 points)
@@ -489,12 +484,12 @@ TEST_F(CylinderTest, PointBudgetKeepsTheFit) {
   ASSERT_TRUE(full.status.ok()) << full.status.message;
   const PrimitiveModel& b = budget.model;
   const PrimitiveModel& f = full.model;
-  EXPECT_NEAR(scalar_param(b, "radius"), scalar_param(f, "radius"), 0.0005);
-  EXPECT_LE(line_angle_deg(vec3_param(b, "axis"), vec3_param(f, "axis")), 1.0);
-  EXPECT_NEAR(scalar_param(b, "height"), scalar_param(f, "height"), 0.002);
-  ASSERT_EQ(scalar_param(b, "protrusion"), 1.0);
-  ASSERT_EQ(scalar_param(f, "protrusion"), 1.0);
-  EXPECT_LE(angle_deg(vec3_param(b, "protrusion_direction"), vec3_param(f, "protrusion_direction")),
+  EXPECT_NEAR(b.scalar("radius"), f.scalar("radius"), 0.0005);
+  EXPECT_LE(line_angle_deg(b.vec3("axis"), f.vec3("axis")), 1.0);
+  EXPECT_NEAR(b.scalar("height"), f.scalar("height"), 0.002);
+  ASSERT_EQ(b.scalar("protrusion"), 1.0);
+  ASSERT_EQ(f.scalar("protrusion"), 1.0);
+  EXPECT_LE(angle_deg(b.vec3("protrusion_direction"), f.vec3("protrusion_direction")),
             5.0);
   EXPECT_GT(b.inliers.size(), 2000u);
   EXPECT_NEAR(static_cast<double>(b.inliers.size()), static_cast<double>(f.inliers.size()),
@@ -611,10 +606,10 @@ TEST(CylinderFitBounds, RadiusStaysWithinConfiguredBounds) {
   const Cluster c = sample_cylinder({0.0, 0.0, 0.06}, Eigen::Vector3d::UnitZ(), 0.05, 0.12);
   const FitResult fit = cylinder->fit(c, FitContext{});
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  EXPECT_EQ(scalar_param(fit.model, "radius"), 0.045);
-  const double tilt = angle_deg(vec3_param(fit.model, "axis"), Eigen::Vector3d::UnitZ());
+  EXPECT_EQ(fit.model.scalar("radius"), 0.045);
+  const double tilt = angle_deg(fit.model.vec3("axis"), Eigen::Vector3d::UnitZ());
   std::printf("radius %.1f mm, axis %.2f deg from the true one\n",
-              1e3 * scalar_param(fit.model, "radius"), tilt);
+              1e3 * fit.model.scalar("radius"), tilt);
   EXPECT_LE(tilt, kAxisTolDeg);
 }
 
@@ -631,8 +626,8 @@ TEST_F(CylinderTest, SuppliedNormalsAreUsed) {
   }
   const FitResult fit = cylinder->fit(c, context);
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  EXPECT_NEAR(scalar_param(fit.model, "radius"), r, kRadiusTol);
-  EXPECT_LE(angle_deg(vec3_param(fit.model, "axis"), Eigen::Vector3d::UnitZ()), kAxisTolDeg);
+  EXPECT_NEAR(fit.model.scalar("radius"), r, kRadiusTol);
+  EXPECT_LE(angle_deg(fit.model.vec3("axis"), Eigen::Vector3d::UnitZ()), kAxisTolDeg);
 }
 
 TEST(CylinderConfig, SchemaDefaultsMatchOptions) {
@@ -726,7 +721,7 @@ TEST(CylinderConfig, LoadsAsPlugin) {
   const Cluster c = sample_cylinder({0, 0, 0.06}, Eigen::Vector3d::UnitZ(), 0.034, 0.12);
   const FitResult fit = p->fit(c, FitContext{});
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  EXPECT_NEAR(scalar_param(fit.model, "radius"), 0.034, kRadiusTol);
+  EXPECT_NEAR(fit.model.scalar("radius"), 0.034, kRadiusTol);
   const auto robot = make_parallel_gripper(nlohmann::json::object());
   EXPECT_EQ(p->grasp_strategy().generate(fit.model, c, *robot).size(), 2u);  // side, top
 }

@@ -19,7 +19,7 @@ namespace {
 
 using testing::SampleOptions;
 
-// PrimitiveModel's accessors are not exported from the core; read the documented layout.
+// By the documented layout, which this also checks: center first, then radius.
 Eigen::Vector3d center_of(const PrimitiveModel& m) {
   return {m.params.at(0).values.at(0), m.params.at(0).values.at(1), m.params.at(0).values.at(2)};
 }

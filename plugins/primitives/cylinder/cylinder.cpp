@@ -7,7 +7,6 @@
 
 #include "common/in_place_primitive.h"
 #include "common/schema_defaults.h"
-#include "model_params.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin_descriptor.h"
@@ -136,10 +135,10 @@ class CylinderPrimitive final : public plugin_support::InPlacePrimitive {
                               std::vector<double>& d) const override {
     using namespace cylinder_detail;
     d.clear();
-    const Eigen::Vector3d axis = vec3_param(model, "axis");
-    const Eigen::Vector3d c_c = vec3_param(model, "point");
-    const double radius = scalar_param(model, "radius");
-    const double half = 0.5 * scalar_param(model, "height");
+    const Eigen::Vector3d axis = model.vec3("axis");
+    const Eigen::Vector3d c_c = model.vec3("point");
+    const double radius = model.scalar("radius");
+    const double half = 0.5 * model.scalar("height");
     if (!(axis.allFinite() && axis.norm() > 0.5 && c_c.allFinite() && radius > 0.0 &&
           half >= 0.0)) {
       return;

@@ -29,7 +29,6 @@
 #include "primgrasp/point_grid.h"
 #include "primgrasp/thread_scratch.h"
 #include "cylinder_residuals.h"
-#include "model_params.h"
 #include "protrusion.h"
 
 namespace primgrasp {

@@ -6,7 +6,6 @@
 #include <Eigen/Geometry>
 
 #include "cylinder.h"
-#include "model_params.h"
 #include "primgrasp/thread_scratch.h"
 
 namespace primgrasp {
@@ -27,13 +26,13 @@ void request(GraspRequest& r, GraspKind kind, const char* label, const Eigen::Ve
 
 std::vector<Grasp> cylinder_grasps(const PrimitiveModel& model, const CylinderOptions& options,
                                    const RobotAdapter& robot) {
-  const Eigen::Vector3d axis = cylinder_detail::vec3_param(model, "axis");
-  const Eigen::Vector3d c_c = cylinder_detail::vec3_param(model, "point");
-  const double c_r = cylinder_detail::scalar_param(model, "radius");
-  const double c_h = cylinder_detail::scalar_param(model, "height");
-  const double upright_flag = cylinder_detail::scalar_param(model, "upright");
-  const double protrusion_flag = cylinder_detail::scalar_param(model, "protrusion");
-  const Eigen::Vector3d c_pr = cylinder_detail::vec3_param(model, "protrusion_direction");
+  const Eigen::Vector3d axis = model.vec3("axis");
+  const Eigen::Vector3d c_c = model.vec3("point");
+  const double c_r = model.scalar("radius");
+  const double c_h = model.scalar("height");
+  const double upright_flag = model.scalar("upright");
+  const double protrusion_flag = model.scalar("protrusion");
+  const Eigen::Vector3d c_pr = model.vec3("protrusion_direction");
   if (model.type != "cylinder" || !axis.allFinite() || !(axis.norm() > 0.5) ||
       !c_c.allFinite() || !(c_r > 0.0) || !std::isfinite(c_r) || !(c_h >= 0.0) ||
       !std::isfinite(c_h) || !std::isfinite(upright_flag)) {

@@ -65,21 +65,12 @@ int integer(const nlohmann::json& v, const std::string& key, int lowest) {
   return static_cast<int>(v.get<long long>());
 }
 
-// PrimitiveModel's accessors are not exported from the core (types.h lacks PRIMGRASP_EXPORT),
-// so the plugin reads its own two parameters.
-const std::vector<double>* param(const PrimitiveModel& m, const char* name) {
-  for (const NamedParam& p : m.params) {
-    if (p.name == name) return &p.values;
-  }
-  return nullptr;
-}
-
 class SphereStrategy final : public GraspStrategy {
  public:
   std::vector<Grasp> generate(const PrimitiveModel& model, const Cluster& /*cluster*/,
                               const RobotAdapter& robot) const override {
-    const std::vector<double>* c = param(model, "center");
-    const std::vector<double>* r = param(model, "radius");
+    const std::vector<double>* c = model.find("center");
+    const std::vector<double>* r = model.find("radius");
     if (c == nullptr || c->size() != 3 || r == nullptr || r->size() != 1) return {};
     const Eigen::Vector3d s_c((*c)[0], (*c)[1], (*c)[2]);
     const double s_r = (*r)[0];
@@ -123,8 +114,8 @@ class Sphere final : public plugin_support::InPlacePrimitive {
                               const std::vector<Eigen::Vector3d>& points,
                               std::vector<double>& d) const override {
     d.clear();
-    const std::vector<double>* c = param(model, "center");
-    const std::vector<double>* r = param(model, "radius");
+    const std::vector<double>* c = model.find("center");
+    const std::vector<double>* r = model.find("radius");
     if (c == nullptr || c->size() != 3 || r == nullptr || r->size() != 1) return;
     const Eigen::Vector3d center((*c)[0], (*c)[1], (*c)[2]);
     for (const Eigen::Vector3d& p : points) d.push_back(std::abs((p - center).norm() - (*r)[0]));

@@ -155,7 +155,7 @@ void fit_steps(const std::vector<Eigen::Vector3d>& points, const SphereFitOption
                 100.0 * o.min_inlier_ratio);
     return;
   }
-  // Written in place (not PrimitiveModel::set: the core does not export it, types.h).
+  // Written in place over the earlier model's entries (PrimitiveModel::set would search them).
   plugin_support::ParamWriter params(out.model, 2);
   params.put("center", center);
   params.put("radius", {radius});
