@@ -515,6 +515,11 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
        << fmt("%.0f", counter(a, "cxx_new_per_frame")) << " | "
        << fmt("%.0f", counter(a, "output_allocs")) << " |\n";
   }
+  if (const RunRecord* t = median_of(records, "threads/2/synth_5obj")) {
+    // The kept helper thread's buffers: which thread takes which item varies, so this varies too.
+    md << "| synth_5obj, 2 threads (`threads/2/synth_5obj`, mean over its frames) | "
+       << fmt("%.1f", counter(t, "heap_allocs_per_frame")) << " | – | – | as above |\n";
+  }
   md << "\nWhere they come from: `PRIMGRASP_ALLOC_TRACE=FILE primgrasp_bench "
         "--bench-detect-once=SCENE` keeps the call stack of every allocation of one steady-state "
         "frame and `tests/bench/alloc_sites.py FILE` groups them by call site (file:line with a "
