@@ -44,11 +44,17 @@ const PointCloud& scene_cloud() {
   return cloud;
 }
 
-Detection detect(int threads) {
-  PluginRegistry registry;
+// The default deployment with `threads` set.
+DeploymentConfig default_config(PluginRegistry& registry, int threads) {
   DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
   config.threads = threads;
-  return Detector(config, registry).detect(scene_cloud(), "threads_scene");
+  return config;
+}
+
+Detection detect(int threads) {
+  PluginRegistry registry;
+  return Detector(default_config(registry, threads), registry)
+      .detect(scene_cloud(), "threads_scene");
 }
 
 // Everything of the Detection but the measured times (their keys and order are kept).
@@ -116,9 +122,7 @@ TEST(DetectorThreads, SameDetectionForOneTwoAndThreeThreads) {
 TEST(DetectorThreads, ReusedDetectorsScheduleDoesNotChangeTheDetection) {
   const nlohmann::json expected = comparable(detect(1));
   PluginRegistry registry;
-  DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
-  config.threads = 2;
-  const Detector detector(config, registry);
+  const Detector detector(default_config(registry, 2), registry);
   for (int frame = 0; frame < 3; ++frame) {
     EXPECT_EQ(comparable(detector.detect(scene_cloud(), "threads_scene")), expected)
         << "frame " << frame;
@@ -131,9 +135,7 @@ TEST(DetectorThreads, ReusedDetectorsScheduleDoesNotChangeTheDetection) {
 TEST(DetectorThreads, TwoCallersOnOneDetectorEachGetTheDetection) {
   const nlohmann::json expected = comparable(detect(1));
   PluginRegistry registry;
-  DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
-  config.threads = 2;
-  const Detector detector(config, registry);
+  const Detector detector(default_config(registry, 2), registry);
   std::vector<nlohmann::json> got[2];
   auto caller = [&](int c) {
     for (int frame = 0; frame < 3; ++frame) {
@@ -164,16 +166,14 @@ int process_threads() {
 // frames"), until the detector is destroyed; with threads: 1 none is started.
 TEST(DetectorThreads, TheHelperThreadIsKeptFromFrameToFrameUntilTheDetectorGoes) {
   PluginRegistry registry;
-  DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
   const int before = process_threads();
   {
-    const Detector one(config, registry);
+    const Detector one(default_config(registry, 1), registry);
     one.detect(scene_cloud(), "threads_scene");
     EXPECT_EQ(process_threads(), before);
   }
-  config.threads = 2;
   {
-    const Detector detector(config, registry);
+    const Detector detector(default_config(registry, 2), registry);
     EXPECT_EQ(process_threads(), before);  // none before the first frame
     for (int frame = 0; frame < 3; ++frame) {
       detector.detect(scene_cloud(), "threads_scene");
@@ -187,8 +187,7 @@ TEST(DetectorThreads, BadInputFailsTheSameWayWithTwoThreads) {
   PointCloud cloud = scene_cloud();
   cloud.points[1234].y() = std::numeric_limits<float>::infinity();
   PluginRegistry registry;
-  DeploymentConfig config = load_config_string("{}\n", "deploy.yaml", registry);
-  config.threads = 2;
+  const DeploymentConfig config = default_config(registry, 2);
   try {
     Detector(config, registry).detect(cloud, "bad");
     FAIL() << "expected InputError";

@@ -50,12 +50,7 @@ class WorkerPool {
       ++generation_;
     }
     start_.notify_all();
-    std::exception_ptr caller_error;
-    try {
-      job(arg);
-    } catch (...) {
-      caller_error = std::current_exception();
-    }
+    const std::exception_ptr caller_error = call(job, arg);
     std::unique_lock<std::mutex> lock(mutex_);
     done_.wait(lock, [&] { return active_ == 0; });
     if (caller_error) std::rethrow_exception(caller_error);
@@ -65,6 +60,16 @@ class WorkerPool {
   std::size_t size() const { return threads_.size(); }
 
  private:
+  // job(arg)'s exception, or none.
+  static std::exception_ptr call(void (*job)(void*), void* arg) {
+    try {
+      job(arg);
+    } catch (...) {
+      return std::current_exception();
+    }
+    return nullptr;
+  }
+
   void loop(std::size_t index, std::uint64_t seen) {
     std::unique_lock<std::mutex> lock(mutex_);
     for (;;) {
@@ -75,12 +80,7 @@ class WorkerPool {
       void (*job)(void*) = job_;
       void* arg = arg_;
       lock.unlock();
-      std::exception_ptr error;
-      try {
-        job(arg);
-      } catch (...) {
-        error = std::current_exception();
-      }
+      const std::exception_ptr error = call(job, arg);
       lock.lock();
       if (error && !error_) error_ = error;
       if (--active_ == 0) done_.notify_one();
