@@ -161,11 +161,10 @@ class BoxPrimitive final : public plugin_support::InPlacePrimitive {
                               std::vector<double>& d) const override {
     d.clear();
     auto vec3 = [&](std::string_view name, Eigen::Vector3d& v) {
-      for (const NamedParam& p : model.params) {
-        if (p.name == name && p.values.size() == 3) {
-          v = Eigen::Vector3d(p.values[0], p.values[1], p.values[2]);
-          return v.allFinite() && v.norm() > 0.5;
-        }
+      const std::vector<double>* values = model.find(name);
+      if (values != nullptr && values->size() == 3) {
+        v = Eigen::Vector3d((*values)[0], (*values)[1], (*values)[2]);
+        return v.allFinite() && v.norm() > 0.5;
       }
       return false;
     };

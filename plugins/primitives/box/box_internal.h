@@ -35,11 +35,11 @@ struct Plane {
 
 // Planes one after another by RANSAC + least squares, removing inliers each time, until fewer
 // than rho*N points remain. Normals are not yet oriented. Status non-ok when no plane is found
-// or the planes leave rho*N points or more unexplained.
+// or the planes leave rho*N points or more unexplained. `planes` is written over the entries it
+// holds (their inlier vectors reused), then cut to the planes found (those cut kept per thread
+// for a later call that finds more).
 Status decompose_planes(const std::vector<Eigen::Vector3d>& points, const BoxOptions& options,
                         std::uint64_t seed, std::vector<Plane>& planes);
-// (`planes`: written over the entries it holds, their inlier vectors reused, then cut to the
-// planes found.)
 
 struct OrientedBox {
   Eigen::Vector3d center = Eigen::Vector3d::Zero();

@@ -133,7 +133,6 @@ class CylinderPrimitive final : public plugin_support::InPlacePrimitive {
   void surface_distances_into(const PrimitiveModel& model,
                               const std::vector<Eigen::Vector3d>& points,
                               std::vector<double>& d) const override {
-    using namespace cylinder_detail;
     d.clear();
     const Eigen::Vector3d axis = model.vec3("axis");
     const Eigen::Vector3d c_c = model.vec3("point");

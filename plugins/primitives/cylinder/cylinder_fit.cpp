@@ -471,10 +471,6 @@ double arc_coverage_deg(const std::vector<Eigen::Vector3d>& pts, const std::vect
 constexpr const char* kFailure = "cylinder: ";
 using plugin_support::set_failure;
 
-}  // namespace
-
-namespace {
-
 // fit_cylinder's steps into `result` (type, inliers and rmse already reset), the parameters
 // written only on success.
 void fit_steps(const Cluster& cluster, const CylinderOptions& o, std::uint64_t seed,
@@ -711,7 +707,6 @@ FitResult fit_cylinder(const Cluster& cluster, const CylinderOptions& o, std::ui
   fit_cylinder(cluster, o, seed, result);
   return result;
 }
-
 
 namespace cylinder_detail {
 

@@ -84,5 +84,4 @@ void find_protrusion(const std::vector<Eigen::Vector3d>& points, const std::vect
   out.found = true;
 }
 
-
 }  // namespace primgrasp::cylinder_detail

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -42,10 +41,6 @@ struct Scratch {
   SeededSphereModel model{cloud};
   plugin_support::Ransac<pcl::PointXYZ> ransac;
 };
-
-}  // namespace
-
-namespace {
 
 // fit_sphere's steps into `out` (type, inliers and rmse already reset), the parameters written
 // only on success.
@@ -170,6 +165,5 @@ void fit_sphere(const std::vector<Eigen::Vector3d>& points, const SphereFitOptio
                 std::uint64_t seed, FitResult& out) {
   plugin_support::fit_over(out, "sphere", [&](FitResult& r) { fit_steps(points, o, seed, r); });
 }
-
 
 }  // namespace primgrasp::sphere_detail
