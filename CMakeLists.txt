@@ -22,6 +22,9 @@ set(CMAKE_ARCHIVE_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib/static)
 set(PRIMGRASP_PLUGIN_SUBDIR primgrasp/plugins)
 set(PRIMGRASP_PLUGIN_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/${PRIMGRASP_PLUGIN_SUBDIR})
 set(PRIMGRASP_SCHEMA_DIR ${PROJECT_SOURCE_DIR}/schemas)
+# Data files a command reads (share/primgrasp/...), found relative to the executable: the build
+# tree has them at the same place relative to build/bin as an install relative to PREFIX/bin.
+set(PRIMGRASP_DATA_OUTPUT_DIR ${PROJECT_BINARY_DIR}/share/primgrasp)
 set(CMAKE_BUILD_RPATH_USE_ORIGIN ON)
 set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR};$ORIGIN/../..;$ORIGIN")
 
@@ -51,13 +54,30 @@ endif()
 # `find_package(primgrasp)` provides primgrasp::core (docs/writing-plugins.md, "Out of tree").
 include(CMakePackageConfigHelpers)
 set(PRIMGRASP_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/primgrasp)
-install(DIRECTORY ${PRIMGRASP_SCHEMA_DIR}/ DESTINATION ${CMAKE_INSTALL_DATADIR}/primgrasp/schemas
+set(PRIMGRASP_PLUGIN_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/${PRIMGRASP_PLUGIN_SUBDIR})
+set(PRIMGRASP_SCHEMA_INSTALL_DIR ${CMAKE_INSTALL_DATADIR}/primgrasp/schemas)
+install(DIRECTORY ${PRIMGRASP_SCHEMA_DIR}/ DESTINATION ${PRIMGRASP_SCHEMA_INSTALL_DIR}
   FILES_MATCHING PATTERN "*.json")
 install(EXPORT primgraspTargets NAMESPACE primgrasp:: DESTINATION ${PRIMGRASP_CMAKE_DIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/primgraspConfig.cmake.in
   ${PROJECT_BINARY_DIR}/primgraspConfig.cmake INSTALL_DESTINATION ${PRIMGRASP_CMAKE_DIR}
-  PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR PRIMGRASP_PLUGIN_INSTALL_DIR PRIMGRASP_SCHEMA_INSTALL_DIR)
 write_basic_package_version_file(${PROJECT_BINARY_DIR}/primgraspConfigVersion.cmake
   VERSION ${PROJECT_VERSION} COMPATIBILITY SameMinorVersion)
 install(FILES ${PROJECT_BINARY_DIR}/primgraspConfig.cmake
   ${PROJECT_BINARY_DIR}/primgraspConfigVersion.cmake DESTINATION ${PRIMGRASP_CMAKE_DIR})
+
+# pkg-config: `pkg-config --cflags --libs primgrasp` for the core; `--variable=plugindir` is where
+# the core looks for plugins. Paths relative to ${pcfiledir}, so a moved install still works.
+file(RELATIVE_PATH pg_pc_to_prefix ${CMAKE_INSTALL_FULL_LIBDIR}/pkgconfig ${CMAKE_INSTALL_PREFIX})
+string(REGEX REPLACE "/$" "" pg_pc_to_prefix "${pg_pc_to_prefix}")
+configure_file(${PROJECT_SOURCE_DIR}/cmake/primgrasp.pc.in ${PROJECT_BINARY_DIR}/primgrasp.pc @ONLY)
+install(FILES ${PROJECT_BINARY_DIR}/primgrasp.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+
+# ---- install: licence and documentation (share/doc/primgrasp) --------------------------------
+install(FILES LICENSE README.md CHANGELOG.md CONTRIBUTING.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/docs
+  PATTERN "results/*.json" EXCLUDE PATTERN "results/*.csv" EXCLUDE)
+
+# ---- package: `cpack -G DEB` in the build directory (docs/install.md) ------------------------
+include(PrimgraspPackage)

@@ -44,7 +44,7 @@ eval: deps build
 	$(BUILD_DIR)/bin/primgrasp eval report --runs $(EVAL_RUNS) --output docs
 # The benchmarks (tests/bench, docs/performance.md): the callgrind profile of one detection
 # on the mug scene (redone when the binary changes), then every benchmark, single thread, and
-# the report. Takes tens of minutes on 2 cores; not part of `make test`.
+# the report. Takes tens of minutes on 2 cores (README.md); not part of `make test`.
 BENCH_DIR := $(BUILD_DIR)/bench
 BENCH_FLAGS ?= --benchmark_repetitions=3
 

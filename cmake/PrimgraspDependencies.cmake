@@ -36,7 +36,11 @@ add_library(pg_valijson INTERFACE)
 target_include_directories(pg_valijson SYSTEM INTERFACE ${VALIJSON_INCLUDE_DIR})
 add_library(pg::valijson ALIAS pg_valijson)
 
+# GoogleTest: the tests, and the conformance kit's library (core/testing), which is built and
+# installed whenever GoogleTest is there.
 if(PRIMGRASP_BUILD_TESTS)
   find_package(GTest REQUIRED)
   find_package(benchmark QUIET)
+else()
+  find_package(GTest QUIET)
 endif()

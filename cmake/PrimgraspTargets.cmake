@@ -12,8 +12,7 @@ function(primgrasp_add_stage NAME)
     $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/core/include>
     $<BUILD_INTERFACE:${PROJECT_BINARY_DIR}/core/include>
     PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
-  target_compile_definitions(${target} PRIVATE primgrasp_core_EXPORTS
-    PRIMGRASP_SCHEMA_DIR="${PRIMGRASP_SCHEMA_DIR}")
+  target_compile_definitions(${target} PRIVATE primgrasp_core_EXPORTS)
   target_link_libraries(${target} PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json ${ARG_DEPS})
   set_property(GLOBAL APPEND PROPERTY PRIMGRASP_STAGES ${target})
 endfunction()

@@ -4,6 +4,8 @@ add_library(primgrasp::core ALIAS primgrasp_core)
 include(GenerateExportHeader)
 generate_export_header(primgrasp_core BASE_NAME PRIMGRASP
   EXPORT_FILE_NAME ${PROJECT_BINARY_DIR}/core/include/primgrasp/export.h)
+configure_file(include/primgrasp/version.h.in ${PROJECT_BINARY_DIR}/core/include/primgrasp/version.h
+  @ONLY)
 
 # Stages, in pipeline order. A stage folder joins the build once it has its CMakeLists.txt.
 set(PRIMGRASP_STAGE_DIRS
@@ -50,4 +52,10 @@ install(TARGETS primgrasp_core EXPORT primgraspTargets
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/primgrasp
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.h")
 install(FILES ${PROJECT_BINARY_DIR}/core/include/primgrasp/export.h
+  ${PROJECT_BINARY_DIR}/core/include/primgrasp/version.h
   DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/primgrasp)
+
+# The conformance kit's compiled checks (needs GoogleTest; docs/writing-plugins.md).
+if(TARGET GTest::gtest)
+  add_subdirectory(testing)
+endif()

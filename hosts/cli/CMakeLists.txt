@@ -3,3 +3,11 @@ add_subdirectory(eval)    # `primgrasp eval` (pg_eval)
 add_executable(primgrasp main.cpp commands.cpp eval/eval_command.cpp)
 target_link_libraries(primgrasp PRIVATE primgrasp_core CLI11::CLI11 pg_cli_intent pg_eval)
 install(TARGETS primgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+# The built-in demo scene, for `primgrasp synth PREFIX/share/primgrasp/demo/scene.yaml`.
+install(FILES demo/scene.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/primgrasp/demo)
+# The build tree's data directory (eval.h, default_data_dir) is the shared data beside the
+# source tree; an install has none until the user provides one.
+if(EXISTS ${PROJECT_SOURCE_DIR}/../shared/data AND NOT EXISTS ${PRIMGRASP_DATA_OUTPUT_DIR}/data)
+  file(MAKE_DIRECTORY ${PRIMGRASP_DATA_OUTPUT_DIR})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/../shared/data ${PRIMGRASP_DATA_OUTPUT_DIR}/data SYMBOLIC)
+endif()

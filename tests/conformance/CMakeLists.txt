@@ -18,13 +18,13 @@ set(pg_real_plugins pg_primitive_sphere pg_primitive_cylinder pg_primitive_box p
   pg_robot_parallel_gripper)
 
 primgrasp_add_test(test_conformance SOURCES test_conformance.cpp
-  LIBS primgrasp_core yaml-cpp pg::valijson LABELS conformance)
+  LIBS primgrasp_conformance yaml-cpp LABELS conformance)
 target_compile_definitions(test_conformance PRIVATE
   PG_CONFORMANCE_YAML="${CMAKE_CURRENT_SOURCE_DIR}/plugins.yaml")
 add_dependencies(test_conformance ${pg_real_plugins})
 
 primgrasp_add_test(test_kit_catches SOURCES test_kit_catches.cpp
-  LIBS primgrasp_core pg::valijson LABELS conformance)
+  LIBS primgrasp_conformance LABELS conformance)
 target_compile_definitions(test_kit_catches PRIVATE PG_BROKEN_DIR="${pg_broken_dir}")
 add_dependencies(test_kit_catches pg_robot_parallel_gripper ${pg_broken_targets})
 

@@ -4,7 +4,7 @@ get_property(pg_plugins GLOBAL PROPERTY PRIMGRASP_PLUGINS)
 
 primgrasp_add_test(test_intent SOURCES test_intent.cpp
   LIBS pg_intent_scorer_distance_orientation_impl pg_intent_scorer_goal_inference_impl GTest::gmock
-       pg::valijson
+       primgrasp_conformance pg::valijson
   LABELS intent)
 add_dependencies(test_intent ${pg_plugins})
 

@@ -130,6 +130,17 @@ TEST_F(Registry, MissingPluginNamesWhatWasSearched) {
               HasSubstr("[a-z0-9_]+"));
 }
 
+// An out-of-tree plugin is usually missing because the variable is not set: the message says so.
+TEST_F(Registry, MissingPluginNamesThePluginPathVariable) {
+  PluginRegistry registry;
+  const std::string unset = error_of([&] { registry.find(PluginKind::kPrimitive, "no_such"); });
+  EXPECT_THAT(unset, HasSubstr("PRIMGRASP_PLUGIN_PATH is not set"));
+  setenv("PRIMGRASP_PLUGIN_PATH", "/nonexistent", 1);
+  PluginRegistry with_env;
+  const std::string set = error_of([&] { with_env.find(PluginKind::kPrimitive, "no_such"); });
+  EXPECT_THAT(set, HasSubstr("PRIMGRASP_PLUGIN_PATH is /nonexistent"));
+}
+
 TEST_F(Registry, AddedPathsComeBeforeTheEnvironmentWhichComesBeforeTheDefault) {
   PluginRegistry registry;
   EXPECT_EQ(registry.find(PluginKind::kRobotAdapter, "parallel_gripper").version, "1.0.0");

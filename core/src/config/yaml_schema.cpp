@@ -538,15 +538,7 @@ YAML::Node parse_yaml_file(const std::string& path) {
 
 std::string load_schema_file(const std::string& name) {
   if (const char* embedded = embedded_schema(name)) return embedded;
-  const std::string path = std::string(PRIMGRASP_SCHEMA_DIR) + "/" + name;
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError("cannot read schema `" + name + "`: not embedded in the library and not at " +
-                      path);
-  }
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
+  throw ConfigError("no schema `" + name + "` is embedded in the library");
 }
 
 nlohmann::json parse_schema_text(const std::string& text, const std::string& what) {

@@ -33,8 +33,8 @@ YAML::Node parse_yaml_file(const std::string& path);
 // Throws ConfigError "YAML syntax error at source:line:col: ...".
 YAML::Node parse_yaml_string(const std::string& text, const std::string& source);
 
-// The text of schemas/<name> (e.g. "config.schema.json"): embedded in the library at build
-// time; falls back to PRIMGRASP_SCHEMA_DIR. Throws ConfigError if neither has it.
+// The text of schemas/<name> (e.g. "config.schema.json"), embedded in the library at build
+// time (the library reads no file for it). Throws ConfigError if no schema has that name.
 std::string load_schema_file(const std::string& name);
 
 // Parses schema text; throws ConfigError naming `what` if it is not JSON.

@@ -246,9 +246,15 @@ struct PluginRegistry::Impl {
     }
     std::string searched;
     for (const std::string& dir : path) searched += (searched.empty() ? "" : ", ") + dir;
+    const char* env = std::getenv("PRIMGRASP_PLUGIN_PATH");
+    const std::string hint = env == nullptr || *env == '\0'
+                                 ? "; PRIMGRASP_PLUGIN_PATH is not set: set it to the directory "
+                                   "that holds " +
+                                       file
+                                 : "; PRIMGRASP_PLUGIN_PATH is " + std::string(env);
     throw PluginError("no " + std::string(to_string(kind)) + " plugin '" + name + "': no file " +
                       file + " in the plugin search path [" + searched +
-                      "] and no static plugin of that name");
+                      "] and no static plugin of that name" + hint);
   }
 };
 

@@ -14,18 +14,20 @@ add_library(pg_primitive_ellipsoid MODULE ellipsoid.cpp)
 target_link_libraries(pg_primitive_ellipsoid PRIVATE primgrasp::core)
 set_target_properties(pg_primitive_ellipsoid PROPERTIES PREFIX ""
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-install(TARGETS pg_primitive_ellipsoid LIBRARY DESTINATION lib/primgrasp/plugins)
+# Into the same prefix as primgrasp, where the core finds it without PRIMGRASP_PLUGIN_PATH: the
+# package's plugin directory relative to its prefix (e.g. lib/x86_64-linux-gnu/primgrasp/plugins).
+install(TARGETS pg_primitive_ellipsoid LIBRARY DESTINATION ${primgrasp_PLUGIN_INSTALL_DIR})
 
 option(ELLIPSOID_BUILD_TESTS "Build the conformance test" ON)
 if(ELLIPSOID_BUILD_TESTS)
-  # The kit (primgrasp/testing/conformance.h) is header-only; it needs GoogleTest and valijson.
-  find_package(GTest REQUIRED)
-  find_package(Threads REQUIRED)
-  find_path(VALIJSON_INCLUDE_DIR valijson/validator.hpp REQUIRED)
+  # The kit (primgrasp/testing/conformance.h) is the compiled library primgrasp::conformance,
+  # defined by find_package(primgrasp) when GoogleTest is found; it brings GoogleTest along.
+  if(NOT TARGET primgrasp::conformance)
+    message(FATAL_ERROR "primgrasp::conformance is missing: install GoogleTest (libgtest-dev) "
+      "or configure with -DELLIPSOID_BUILD_TESTS=OFF")
+  endif()
   add_executable(ellipsoid_conformance conformance_test.cpp)
-  target_include_directories(ellipsoid_conformance SYSTEM PRIVATE ${VALIJSON_INCLUDE_DIR})
-  target_link_libraries(ellipsoid_conformance PRIVATE primgrasp::core GTest::gtest
-    Threads::Threads)
+  target_link_libraries(ellipsoid_conformance PRIVATE primgrasp::conformance)
   enable_testing()
   add_test(NAME ellipsoid_conformance COMMAND ellipsoid_conformance)
   set_tests_properties(ellipsoid_conformance PROPERTIES

@@ -1,5 +1,6 @@
 // The catalogue file and the scene of one view (docs/eval.md).
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <set>
 
@@ -9,11 +10,21 @@
 
 namespace primgrasp::eval {
 
+std::string installed_data_dir() {
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (ec || exe.empty()) return PRIMGRASP_EVAL_DATA_RELATIVE;  // relative to the working dir
+  return (exe.parent_path() / PRIMGRASP_EVAL_DATA_RELATIVE).lexically_normal().string();
+}
+
 std::string default_catalogue_path() {
-  return PRIMGRASP_EVAL_CATALOGUE;
+  return (std::filesystem::path(installed_data_dir()) / "eval" / "catalogue.yaml").string();
 }
 std::string default_data_dir() {
-  return PRIMGRASP_EVAL_DATA_DIR;
+  if (const char* env = std::getenv("PRIMGRASP_DATA_DIR"); env != nullptr && *env != '\0') {
+    return env;
+  }
+  return (std::filesystem::path(installed_data_dir()) / "data").string();
 }
 
 Catalogue load_catalogue(const std::string& path) {

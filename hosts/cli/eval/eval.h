@@ -33,8 +33,14 @@ struct Catalogue {
 // Parses and validates a catalogue; throws ConfigError (file:line, key).
 Catalogue load_catalogue(const std::string& path);
 
-// Default paths: the in-tree catalogue and the shared data directory (compile definitions,
-// overridable on the command line).
+// Where the installed data files are: DATADIR/primgrasp (share/primgrasp) found relative to the
+// running executable, so that a moved install keeps working. The build tree has the same layout
+// (build/share/primgrasp beside build/bin and build/tests).
+std::string installed_data_dir();
+// Default paths, overridable on the command line: the catalogue installed with the CLI
+// (DATADIR/primgrasp/eval/catalogue.yaml), and the data directory the mesh and scene paths are
+// relative to: $PRIMGRASP_DATA_DIR, else DATADIR/primgrasp/data (in the build tree a link to
+// ../shared/data; an install has none unless the user puts it there).
 std::string default_catalogue_path();
 std::string default_data_dir();
 

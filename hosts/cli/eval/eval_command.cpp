@@ -5,15 +5,17 @@
 namespace primgrasp::eval {
 namespace {
 
-void common(CLI::App* cmd, EvalArgs& a) {
+void common(CLI::App* cmd, EvalArgs& a, const std::string& writes) {
   cmd->add_option("--config", a.config, "deployment YAML (default: built-in defaults)");
-  cmd->add_option("--output", a.output, "directory for the JSON, CSV and SVG results");
+  cmd->add_option("--output", a.output, "directory for " + writes);
 }
 void catalogue_options(CLI::App* cmd, EvalArgs& a) {
   cmd->add_option("--catalogue", a.catalogue,
-                  "catalogue YAML (default: hosts/cli/eval/catalogue.yaml)");
-  cmd->add_option("--data", a.data_dir,
-                  "data directory the mesh paths are relative to (default: ../shared/data)");
+                  "catalogue YAML (default: share/primgrasp/eval/catalogue.yaml of the install)");
+  cmd->add_option(
+      "--data", a.data_dir,
+      "data directory the mesh paths are relative to (default: $PRIMGRASP_DATA_DIR, else "
+      "share/primgrasp/data of the install)");
   cmd->add_option("--runs", a.runs,
                   "noisy runs per object pose and yaw (seed = 1 + run * yaws + yaw index)")
       ->check(CLI::Range(1, 1000));
@@ -30,14 +32,14 @@ EvalCommand::EvalCommand(CLI::App& app) {
   eval_->require_subcommand(1);
   classify_ =
       eval_->add_subcommand("classify", "primitive classification on the catalogue (Table V)");
-  common(classify_, args_);
+  common(classify_, args_, "classify.json, classify.csv and confusion.svg");
   catalogue_options(classify_, args_);
   grasps_ = eval_->add_subcommand("grasps", "grasp pose error against the ideal grasps (Table VI)");
-  common(grasps_, args_);
+  common(grasps_, args_, "grasps.json and grasps.csv");
   catalogue_options(grasps_, args_);
   scenes_ = eval_->add_subcommand(
       "scenes", "support plane, segmentation and classes on labelled mOSD clouds");
-  common(scenes_, args_);
+  common(scenes_, args_, "scenes.json and scenes.csv");
   scenes_->add_option("files", args_.files, "mOSD-format PCD files (fields label x y z rgba)")
       ->required();
   scenes_
@@ -46,7 +48,7 @@ EvalCommand::EvalCommand(CLI::App& app) {
       ->check(CLI::IsMember({"box", "cylinder", "sphere"}));
   report_ =
       eval_->add_subcommand("report", "run everything and write results.md (default: into docs/)");
-  common(report_, args_);
+  common(report_, args_, "results.md and results/ (default: docs)");
   catalogue_options(report_, args_);
   report_->add_option("--scenes", args_.files, "mOSD files (default: DATA/scenes/mosd/*.pcd)");
 }

@@ -11,8 +11,8 @@ class App;
 namespace primgrasp::eval {
 
 struct EvalArgs {
-  std::string catalogue;  // empty: the in-tree catalogue
-  std::string data_dir;   // empty: ../shared/data of the source tree
+  std::string catalogue;  // empty: the installed catalogue
+  std::string data_dir;   // empty: default_data_dir() (eval.h)
   std::string config;     // deployment YAML; empty: defaults
   std::string output;     // directory for JSON/CSV/SVG (report: where results.md goes)
   std::string expect;     // scenes: box | cylinder, overrides the mOSD subset

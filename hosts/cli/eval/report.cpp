@@ -292,11 +292,14 @@ int run_eval_report(const EvalArgs& args) {
   const std::string out = args.output.empty() ? std::string("docs") : args.output;
   const std::string data_dir = args.data_dir.empty() ? default_data_dir() : args.data_dir;
   const std::string assets = join(out, "results");
-  // The source tree's commit and state before this run writes its own outputs into it.
-  const std::string src = PRIMGRASP_EVAL_SOURCE_DIR;
-  const std::string commit = command_output("git -C '" + src + "' rev-parse HEAD");
+  // The commit and state of the repository the report goes into (docs/ of the source tree),
+  // before this run writes its own outputs into it; "unknown" outside a repository.
+  ensure_dir(out);
+  const std::string src = out;
+  const std::string commit = command_output("git -C '" + src + "' rev-parse HEAD 2>/dev/null");
   const bool dirty =
-      command_output("git -C '" + src + "' status --porcelain --untracked-files=no") != "unknown";
+      command_output("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null") !=
+      "unknown";
   ensure_dir(assets);
   const auto start = std::chrono::steady_clock::now();
   CatalogueRunOptions o = catalogue_options(args);
