@@ -19,3 +19,8 @@ primgrasp_add_test(test_task_queue SOURCES test_task_queue.cpp LABELS detector u
 target_include_directories(test_task_queue PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 find_package(Threads REQUIRED)
 target_link_libraries(test_task_queue PRIVATE Threads::Threads)
+
+# The log handler and the detector's info lines (primgrasp/log.h).
+primgrasp_add_test(test_log SOURCES test_log.cpp LIBS primgrasp_core pg::pcl LABELS detector)
+add_dependencies(test_log pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
+  pg_robot_parallel_gripper)

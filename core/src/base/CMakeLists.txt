@@ -1,1 +1,1 @@
-primgrasp_add_stage(base SOURCES error.cpp status.cpp types.cpp interfaces.cpp)
+primgrasp_add_stage(base SOURCES error.cpp status.cpp types.cpp interfaces.cpp log.cpp)
