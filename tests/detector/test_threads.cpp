@@ -60,6 +60,7 @@ Detection detect(int threads) {
 // Everything of the Detection but the measured times (their keys and order are kept).
 nlohmann::json comparable(const Detection& d) {
   nlohmann::json j = detection_to_json(d, /*with_indices=*/true);
+  j.erase("config");  // its digest covers `threads`, the one setting that differs
   std::vector<std::string> stages;
   for (const StageTiming& t : d.timing_ms) stages.push_back(t.stage);
   j.erase("timing_ms");

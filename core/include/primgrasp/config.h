@@ -53,4 +53,13 @@ PRIMGRASP_EXPORT DeploymentConfig default_config(PluginRegistry& registry);
 // A commented YAML document with every key and its default, generated from the schemas.
 PRIMGRASP_EXPORT std::string default_config_yaml(PluginRegistry& registry);
 
+// The effective config as a document load_config accepts (as JSON, which is YAML): every core
+// key with its value in `config` (not only those the file set), `robot` as the adapter plugin
+// (a gripper file's settings are in that plugin's subtree), and every plugin subtree. Keys in
+// a fixed (sorted) order, so equal configs give equal text.
+PRIMGRASP_EXPORT nlohmann::json config_to_json(const DeploymentConfig& config);
+// "fnv1a64:<16 hex digits>" of config_to_json(config).dump(): tells two configs apart (not a
+// cryptographic hash).
+PRIMGRASP_EXPORT std::string config_digest(const DeploymentConfig& config);
+
 }  // namespace primgrasp

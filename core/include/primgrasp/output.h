@@ -10,15 +10,29 @@
 
 namespace primgrasp {
 
-inline constexpr const char* kDetectionSchemaVersion = "1.0";
+// The version detection_to_json writes; detection_from_json reads it and every earlier one
+// (kDetectionSchemaVersionsRead; docs/cli.md lists what each added).
+inline constexpr const char* kDetectionSchemaVersion = "1.1";
+inline constexpr const char* kDetectionSchemaVersionsRead[] = {"1.0", "1.1"};
 
-// with_indices: include each object's `indices` into the input cloud.
+struct DetectionJsonOptions {
+  bool indices = false;       // each object's `indices` into the input cloud
+  bool embed_config = false;  // the effective config whole, `config.effective`
+};
+
+// The detection document (schemas/detection.schema.json). With a provenance (a Detector's
+// detections have one) it names the generator, robot, plugins and config digest.
+PRIMGRASP_EXPORT nlohmann::json detection_to_json(const Detection& detection,
+                                                  const DetectionJsonOptions& options);
+// = detection_to_json(detection, {with_indices, false}).
 PRIMGRASP_EXPORT nlohmann::json detection_to_json(const Detection& detection, bool with_indices);
 
-// The inverse: a Detection from its JSON (what detection_to_json writes; null numbers become
-// NaN, optional keys take the value-type defaults, the support plane's inlier indices and the
-// primitive's inliers are not stored and stay empty). Throws InputError naming `source` and the
-// key path, e.g. "detection 'd.json': `objects[0].grasps[1].pose`: expected a 4x4 matrix ...".
+// The inverse: a Detection from its JSON of any version in kDetectionSchemaVersionsRead (what
+// detection_to_json writes; null numbers become NaN, optional keys take the value-type
+// defaults, the support plane's inlier indices and the primitive's inliers are not stored and
+// stay empty; the provenance is read when present, else null). Throws InputError naming `source`
+// and the key path, e.g. "detection 'd.json': `objects[0].grasps[1].pose`: expected a 4x4 matrix
+// ...".
 PRIMGRASP_EXPORT Detection detection_from_json(const nlohmann::json& document,
                                                const std::string& source);
 // Reads and parses the file; InputError for an unreadable file or bad JSON as well.

@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -138,6 +139,8 @@ struct InputInfo {
   std::uint32_t height = 0;
 };
 
+struct Provenance;  // primgrasp/provenance.h
+
 // All objects of one frame.
 struct Detection {
   InputInfo input;
@@ -147,6 +150,9 @@ struct Detection {
   std::vector<DetectedObject> objects;
   std::vector<StageTiming> timing_ms;
   double total_ms = 0.0;
+  // What produced it (the Detector's, shared by its detections; null when read from a
+  // detection without it, schema 1.0).
+  std::shared_ptr<const Provenance> provenance;
 };
 
 }  // namespace primgrasp

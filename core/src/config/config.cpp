@@ -3,6 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <set>
 #include <sstream>
@@ -455,6 +457,96 @@ std::string default_config_yaml(PluginRegistry& registry) {
   for (const json& p : core["primitives"]) plugin(PluginKind::kPrimitive, p.get<std::string>());
   plugin(PluginKind::kRobotAdapter, core["robot"].get<std::string>());
   return out.str();
+}
+
+// ---- the effective config as JSON -------------------------------------------------------------
+
+namespace {
+
+json vec3_json(const Eigen::Vector3d& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
+
+json frame_json(const FrameOptions& f) {
+  json rows = nullptr;
+  if (f.has_camera_to_base) {
+    rows = json::array();
+    for (int r = 0; r < 4; ++r) {
+      rows.push_back(json::array({f.camera_to_base(r, 0), f.camera_to_base(r, 1),
+                                  f.camera_to_base(r, 2), f.camera_to_base(r, 3)}));
+    }
+  }
+  return {
+      {"mode", f.mode == FrameOptions::Mode::kCameraToBase ? "camera_to_base" : "support_plane"},
+      {"camera_to_base", rows}};
+}
+
+json scene_stages_json(const DeploymentConfig& c) {
+  const SupportPlaneOptions& sp = c.support_plane;
+  const SmoothingOptions& sm = c.smoothing;
+  return {
+      {"support_plane",
+       {{"requirement",
+         sp.requirement == SupportPlaneOptions::Requirement::kRequired ? "required" : "optional"},
+        {"distance_threshold", sp.distance_threshold},
+        {"max_iterations", sp.max_iterations},
+        {"ransac_points", sp.ransac_points},
+        {"min_inliers", sp.min_inliers},
+        {"min_extent", sp.min_extent},
+        {"seed", sp.seed}}},
+      {"workspace", {{"min", vec3_json(c.workspace.min)}, {"max", vec3_json(c.workspace.max)}}},
+      {"clustering",
+       {{"tolerance", c.clustering.tolerance},
+        {"min_points", c.clustering.min_points},
+        {"max_points", c.clustering.max_points}}},
+      {"outlier_removal",
+       {{"enabled", c.outlier_removal.enabled},
+        {"radius", c.outlier_removal.radius},
+        {"min_neighbors", c.outlier_removal.min_neighbors}}},
+      {"smoothing",
+       {{"enabled", sm.enabled},
+        {"search_radius", sm.search_radius},
+        {"polynomial_order", sm.polynomial_order},
+        {"support_spacing", sm.support_spacing},
+        {"neighbor_spacing", sm.neighbor_spacing}}}};
+}
+
+json selection_json(const SelectionOptions& se) {
+  return {{"neighbors", se.neighbors},
+          {"flat_threshold", se.flat_threshold},
+          {"edge_quantile", se.edge_quantile},
+          {"min_points", se.min_points},
+          {"radius_factor", se.radius_factor},
+          {"max_points", se.max_points},
+          {"queries", se.queries},
+          {"method", se.method == SelectionOptions::Method::kPaper ? "paper" : "compare"},
+          {"fit_tolerance", se.fit_tolerance},
+          {"fit_margin", se.fit_margin}};
+}
+
+}  // namespace
+
+json config_to_json(const DeploymentConfig& config) {
+  json j = scene_stages_json(config);
+  j["plugin_paths"] = config.plugin_paths;
+  j["threads"] = config.threads;
+  j["frame"] = frame_json(config.frame);
+  j["selection"] = selection_json(config.selection);
+  j["primitives"] = config.primitives;
+  j["robot"] = config.robot;
+  for (const auto& [name, subtree] : config.plugin_configs) j[name] = subtree;
+  return j;
+}
+
+std::string config_digest(const DeploymentConfig& config) {
+  std::uint64_t h = 14695981039346656037ull;  // FNV-1a, 64 bit
+  for (const unsigned char c : config_to_json(config).dump()) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return std::string("fnv1a64:") + hex;
 }
 
 }  // namespace primgrasp

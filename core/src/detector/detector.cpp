@@ -16,7 +16,10 @@
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
 #include "primgrasp/thread_scratch.h"
+#include "detector/detection_log.h"
+#include "detector/provenance.h"
 #include "detector/task_queue.h"
+#include "segmentation/pcl_console.h"
 #include "segmentation/segmentation.h"
 #include "selection/selection.h"
 
@@ -65,6 +68,7 @@ struct Detector::Impl {
   std::vector<std::pair<std::string, Band>> bands;     // same order
   std::vector<std::string> fit_stage;                  // same order: "fit_" + type
   std::shared_ptr<RobotAdapter> robot;
+  std::shared_ptr<const Provenance> provenance;  // given to every Detection
 
   // The candidates of selection.method compare: the band's primitive, then those whose bands
   // touch it (the bands tile [0, 1], so the neighbours end at its lo or start at its hi).
@@ -259,6 +263,7 @@ std::atomic<T>* atomic_slots(std::vector<std::atomic<T>>& slots, std::size_t n) 
 
 Detector::Detector(const DeploymentConfig& config, const PluginRegistry& registry)
     : impl_(std::make_unique<Impl>()) {
+  internal::quiet_pcl_console();  // PCL would print RANSAC diagnostics to stderr (log.h)
   impl_->config = config;
   for (const std::string& name : config.primitives) {
     std::shared_ptr<Primitive> p = registry.create_primitive(name, plugin_config(config, name));
@@ -268,6 +273,7 @@ Detector::Detector(const DeploymentConfig& config, const PluginRegistry& registr
   }
   if (!impl_->bands.empty()) internal::check_bands(impl_->bands);  // Table I: a tiling of [0, 1]
   impl_->robot = registry.create_robot_adapter(config.robot, plugin_config(config, config.robot));
+  impl_->provenance = internal::describe(config, registry, *impl_->robot);
 }
 
 Detector::~Detector() = default;
@@ -297,6 +303,7 @@ class Detector::Impl::FrameRun {
  public:
   FrameRun(const Impl& im, const PointCloud& cloud, const std::string& source_path)
       : im_(im), cloud_(cloud), fs_(thread_scratch<FrameScratch>()) {
+    detection_.provenance = im.provenance;
     detection_.input.path = source_path;
     detection_.input.points = cloud.size();
     detection_.input.organized = cloud.organized();
@@ -315,6 +322,7 @@ class Detector::Impl::FrameRun {
     write_schedule();
     sum_object_times();
     detection_.total_ms = ms_since(t_start_);
+    internal::log_detection(detection_, num_raw_);
     return std::move(detection_);
   }
 

@@ -2,6 +2,10 @@
 
 #include <cmath>
 
+#include <Eigen/Geometry>
+
+#include "primgrasp/provenance.h"
+
 namespace primgrasp {
 namespace {
 
@@ -26,18 +30,58 @@ json matrix_rows(const Eigen::Matrix4d& m) {
   return rows;
 }
 
+// The rotation of `m` as a unit quaternion [x, y, z, w] (ROS order) with w >= 0; nulls when the
+// matrix is not finite.
+json quaternion_xyzw(const Eigen::Matrix4d& m) {
+  if (!m.allFinite()) return json::array({nullptr, nullptr, nullptr, nullptr});
+  Eigen::Quaterniond q(Eigen::Matrix3d(m.block<3, 3>(0, 0)));
+  q.normalize();
+  if (q.w() < 0.0) q.coeffs() = -q.coeffs();
+  return json::array({number(q.x()), number(q.y()), number(q.z()), number(q.w())});
+}
+
+// `name` as 4x4 rows, and beside it `name_position` and `name_orientation` (xyzw).
+void put_transform(json& j, const std::string& name, const Eigen::Matrix4d& m) {
+  j[name] = matrix_rows(m);
+  j[name + "_position"] = vec(m.block<3, 1>(0, 3));
+  j[name + "_orientation"] = quaternion_xyzw(m);
+}
+
 json grasp_json(const Grasp& g) {
-  return json{{"kind", to_string(g.kind)},
-              {"label", g.label},
-              {"g_p", vec(g.g_p)},
-              {"g_p_offset", vec(g.g_p_offset)},
-              {"g1", vec(g.g1)},
-              {"g2", vec(g.g2)},
-              {"pose", matrix_rows(g.pose)},
-              {"pre_grasp", matrix_rows(g.pre_grasp)},
-              {"object_width", number(g.object_width)},
-              {"fits_gripper", g.fits_gripper},
-              {"score", number(g.score)}};
+  json j{{"kind", to_string(g.kind)},       {"label", g.label}, {"g_p", vec(g.g_p)},
+         {"g_p_offset", vec(g.g_p_offset)}, {"g1", vec(g.g1)},  {"g2", vec(g.g2)}};
+  put_transform(j, "pose", g.pose);
+  put_transform(j, "pre_grasp", g.pre_grasp);
+  j["object_width"] = number(g.object_width);
+  j["fits_gripper"] = g.fits_gripper;
+  j["score"] = number(g.score);
+  return j;
+}
+
+json robot_json(const RobotDescription& r) {
+  json j{{"name", r.name},
+         {"adapter", r.adapter},
+         {"adapter_version", r.adapter_version},
+         {"max_opening", number(r.max_opening)},
+         {"min_opening", number(r.min_opening)},
+         {"finger_offset", number(r.finger_offset)},
+         {"tool_frame", {{"approach", r.approach_axis}, {"closing", r.closing_axis}}}};
+  if (!r.gripper_file.empty()) j["gripper_file"] = r.gripper_file;
+  return j;
+}
+
+// generator, robot, plugins, config: what produced the detection.
+void put_provenance(json& doc, const Provenance& p, bool embed_config) {
+  doc["generator"] = {{"name", "primgrasp"}, {"version", p.version}};
+  doc["robot"] = robot_json(p.robot);
+  json plugins = json::array();
+  for (const PluginUse& u : p.plugins) {
+    plugins.push_back(
+        {{"kind", u.kind}, {"name", u.name}, {"version", u.version}, {"file", u.file}});
+  }
+  doc["plugins"] = std::move(plugins);
+  doc["config"] = {{"source", p.config_source}, {"digest", p.config_digest}};
+  if (embed_config) doc["config"]["effective"] = p.config;
 }
 
 json primitive_json(const PrimitiveModel& m) {
@@ -53,33 +97,42 @@ json primitive_json(const PrimitiveModel& m) {
               {"num_inliers", m.inliers.size()}};
 }
 
+json object_json(const DetectedObject& o, bool with_indices) {
+  json obj{{"id", o.id},
+           {"num_points", o.num_points},
+           {"centroid", vec(o.centroid)},
+           {"delta", number(o.delta)}};
+  if (!o.band.empty()) obj["band"] = o.band;
+  if (!o.explained.empty()) {
+    json explained = json::object();
+    for (const auto& [name, fraction] : o.explained) explained[name] = number(fraction);
+    obj["explained"] = std::move(explained);
+  }
+  if (with_indices) obj["indices"] = o.indices;
+  if (o.primitive) {
+    obj["primitive"] = primitive_json(*o.primitive);
+  } else {
+    obj["primitive"] = nullptr;
+    obj["no_primitive_reason"] = o.no_primitive_reason;
+  }
+  json grasps = json::array();
+  for (const Grasp& g : o.grasps) grasps.push_back(grasp_json(g));
+  obj["grasps"] = std::move(grasps);
+  return obj;
+}
+
 }  // namespace
 
 json detection_to_json(const Detection& d, bool with_indices) {
+  DetectionJsonOptions options;
+  options.indices = with_indices;
+  return detection_to_json(d, options);
+}
+
+json detection_to_json(const Detection& d, const DetectionJsonOptions& options) {
+  const bool with_indices = options.indices;
   json objects = json::array();
-  for (const DetectedObject& o : d.objects) {
-    json obj{{"id", o.id},
-             {"num_points", o.num_points},
-             {"centroid", vec(o.centroid)},
-             {"delta", number(o.delta)}};
-    if (!o.band.empty()) obj["band"] = o.band;
-    if (!o.explained.empty()) {
-      json explained = json::object();
-      for (const auto& [name, fraction] : o.explained) explained[name] = number(fraction);
-      obj["explained"] = std::move(explained);
-    }
-    if (with_indices) obj["indices"] = o.indices;
-    if (o.primitive) {
-      obj["primitive"] = primitive_json(*o.primitive);
-    } else {
-      obj["primitive"] = nullptr;
-      obj["no_primitive_reason"] = o.no_primitive_reason;
-    }
-    json grasps = json::array();
-    for (const Grasp& g : o.grasps) grasps.push_back(grasp_json(g));
-    obj["grasps"] = std::move(grasps);
-    objects.push_back(std::move(obj));
-  }
+  for (const DetectedObject& o : d.objects) objects.push_back(object_json(o, with_indices));
 
   json timing = json::object();
   for (const StageTiming& t : d.timing_ms) timing[t.stage] = t.ms;
@@ -92,18 +145,21 @@ json detection_to_json(const Detection& d, bool with_indices) {
         {"normal", vec(sp.normal)}, {"offset", number(sp.offset)}, {"inliers", sp.inliers.size()}};
   }
 
-  return json{
-      {"schema_version", kDetectionSchemaVersion},
-      {"input",
-       {{"path", d.input.path},
-        {"points", d.input.points},
-        {"organized", d.input.organized},
-        {"width", d.input.width},
-        {"height", d.input.height}}},
-      {"frame", {{"source", d.frame_source}, {"camera_to_base", matrix_rows(d.camera_to_base)}}},
-      {"support_plane", std::move(plane)},
-      {"objects", std::move(objects)},
-      {"timing_ms", std::move(timing)}};
+  json frame{{"source", d.frame_source}};
+  put_transform(frame, "camera_to_base", d.camera_to_base);
+  json doc{{"schema_version", kDetectionSchemaVersion},
+           {"input",
+            {{"path", d.input.path},
+             {"points", d.input.points},
+             {"organized", d.input.organized},
+             {"width", d.input.width},
+             {"height", d.input.height}}},
+           {"frame", std::move(frame)},
+           {"support_plane", std::move(plane)},
+           {"objects", std::move(objects)},
+           {"timing_ms", std::move(timing)}};
+  if (d.provenance) put_provenance(doc, *d.provenance, options.embed_config);
+  return doc;
 }
 
 }  // namespace primgrasp

@@ -6,6 +6,7 @@
 
 #include "primgrasp/error.h"
 #include "primgrasp/output.h"
+#include "primgrasp/provenance.h"
 
 namespace primgrasp {
 namespace {
@@ -135,11 +136,9 @@ class Reader {
 
   Detection detection(const json& d) const {
     if (!d.is_object()) fail("(top level)", "a detection object", &d);
-    const json& version = at(d, "", "schema_version");
-    if (!version.is_string() || version.get<std::string>() != kDetectionSchemaVersion) {
-      fail("schema_version", std::string("\"") + kDetectionSchemaVersion + "\"", &version);
-    }
+    check_version(at(d, "", "schema_version"));
     Detection out;
+    if (d.contains("generator")) out.provenance = provenance(d);
     const json& input = at(d, "", "input");
     out.input.path = string(at(input, "input", "path"), "input.path");
     out.input.points =
@@ -202,6 +201,52 @@ class Reader {
   }
 
  private:
+  void check_version(const json& version) const {
+    std::string known;
+    for (const char* v : kDetectionSchemaVersionsRead) {
+      if (version.is_string() && version.get<std::string>() == v) return;
+      known += std::string(known.empty() ? "" : " or ") + "\"" + v + "\"";
+    }
+    fail("schema_version", known, &version);
+  }
+
+  // generator, robot, plugins, config (schema 1.1); what is absent stays empty.
+  std::shared_ptr<const Provenance> provenance(const json& d) const {
+    auto p = std::make_shared<Provenance>();
+    p->version = string(at(at(d, "", "generator"), "generator", "version"), "generator.version");
+    if (d.contains("robot")) {
+      const json& r = d["robot"];
+      if (!r.is_object()) fail("robot", "an object", &r);
+      p->robot.name = string(at(r, "robot", "name"), "robot.name");
+      p->robot.adapter = string(at(r, "robot", "adapter"), "robot.adapter");
+      p->robot.adapter_version = r.value("adapter_version", std::string());
+      p->robot.gripper_file = r.value("gripper_file", std::string());
+      p->robot.max_opening = number(at(r, "robot", "max_opening"), "robot.max_opening", true);
+      if (r.contains("min_opening"))
+        p->robot.min_opening = number(r["min_opening"], "robot.min_opening", true);
+      if (r.contains("finger_offset")) {
+        p->robot.finger_offset = number(r["finger_offset"], "robot.finger_offset", true);
+      }
+      if (r.contains("tool_frame") && r["tool_frame"].is_object()) {
+        p->robot.approach_axis = r["tool_frame"].value("approach", std::string());
+        p->robot.closing_axis = r["tool_frame"].value("closing", std::string());
+      }
+    }
+    const json plugins = d.value("plugins", json::array());
+    if (!plugins.is_array()) fail("plugins", "an array of plugins", &plugins);
+    for (const json& u : plugins) {
+      if (!u.is_object()) fail("plugins[]", "an object {kind, name, version, file}", &u);
+      p->plugins.push_back({u.value("kind", std::string()), u.value("name", std::string()),
+                            u.value("version", std::string()), u.value("file", std::string())});
+    }
+    if (d.contains("config") && d["config"].is_object()) {
+      p->config_source = d["config"].value("source", std::string());
+      p->config_digest = d["config"].value("digest", std::string());
+      p->config = d["config"].value("effective", json());
+    }
+    return p;
+  }
+
   std::string source_;
 };
 
