@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
 #include <iostream>
@@ -19,6 +20,8 @@
 
 namespace primgrasp::cli {
 namespace {
+
+bool g_quiet = false;
 
 DeploymentConfig config_or_default(const std::string& file, PluginRegistry& registry) {
   return file.empty() ? default_config(registry) : load_config(file, registry);
@@ -41,13 +44,20 @@ std::string fmt(double v, int precision = 3) {
 
 }  // namespace
 
+void set_quiet(bool quiet) {
+  g_quiet = quiet;
+}
+
 int run_detect(const DetectArgs& args) {
   PluginRegistry registry;
   const DeploymentConfig config = config_or_default(args.config, registry);
   const Detector detector(config, registry);
   const PointCloud cloud = load_cloud(args.input);
   const Detection detection = detector.detect(cloud, args.input);
-  const std::string text = detection_to_json(detection, args.indices).dump(2) + "\n";
+  DetectionJsonOptions options;
+  options.indices = args.indices;
+  options.embed_config = args.embed_config;
+  const std::string text = detection_to_json(detection, options).dump(2) + "\n";
   if (args.output.empty()) {
     std::cout << text << std::flush;
   } else {
@@ -80,6 +90,7 @@ int run_synth(const SynthArgs& args) {
   write_file_atomic(truth, result.ground_truth.dump(2) + "\n");
   std::size_t valid = 0;
   for (const auto& p : result.cloud.points) valid += p.allFinite() ? 1 : 0;
+  if (g_quiet) return kExitOk;
   std::cerr << "synth: wrote " << args.output << " (" << result.cloud.width << "x"
             << result.cloud.height << ", " << valid << " valid points) and " << truth << "\n";
   return kExitOk;
@@ -88,8 +99,14 @@ int run_synth(const SynthArgs& args) {
 int run_config_check(const std::string& file) {
   PluginRegistry registry;
   const DeploymentConfig config = load_config(file, registry);
-  std::cout << file << ": ok (" << config.primitives.size() << " primitives, robot " << config.robot
-            << ")\n";
+  std::cout << file << ": ok (" << config.primitives.size() << " primitives, robot ";
+  if (config.gripper_file.empty()) {
+    std::cout << config.robot;
+  } else {  // `robot: franka_hand` names a gripper file run by an adapter plugin
+    std::cout << std::filesystem::path(config.gripper_file).stem().string() << " (gripper file "
+              << config.gripper_file << ", adapter " << config.robot << ")";
+  }
+  std::cout << ")\n";
   return kExitOk;
 }
 
@@ -109,6 +126,16 @@ int run_summary(const std::string& detection_file) {
     throw InputError("cannot parse detection '" + detection_file + "': " + e.what());
   }
   const auto& objects = d.at("objects");
+  if (d.contains("robot") && d["robot"].is_object() && d.contains("generator") &&
+      d.contains("config")) {  // schema 1.1; 1.0 has no provenance
+    const auto& r = d["robot"];
+    std::cout << "primgrasp " << d["generator"].value("version", std::string("?")) << ", robot "
+              << r.value("name", std::string("?")) << " (adapter "
+              << r.value("adapter", std::string("?")) << " "
+              << r.value("adapter_version", std::string("?")) << ", Omega "
+              << fmt(r["max_opening"].is_number() ? r["max_opening"].get<double>() : NAN)
+              << " m), config " << d["config"].value("digest", std::string("?")) << "\n";
+  }
   std::cout << "input " << d["input"]["path"].get<std::string>() << ": " << d["input"]["points"]
             << " points, frame from " << d["frame"]["source"].get<std::string>()
             << ", support plane " << (d["support_plane"].is_null() ? "none" : "found") << ", "

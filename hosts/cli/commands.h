@@ -6,7 +6,6 @@
 
 namespace primgrasp::cli {
 
-inline constexpr const char* kVersion = "0.1.0";
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitOther = 1;
 inline constexpr int kExitUsage = 2;   // bad arguments or config
@@ -18,6 +17,7 @@ struct DetectArgs {
   std::string config;
   std::string output;
   bool indices = false;
+  bool embed_config = false;
 };
 struct PluginsArgs {
   std::string config;
@@ -27,6 +27,9 @@ struct SynthArgs {
   std::string output;
   std::string truth;
 };
+
+// -q: the commands' own progress lines on stderr (e.g. synth's "wrote ...") are left out.
+void set_quiet(bool quiet);
 
 int run_detect(const DetectArgs& args);
 int run_plugins(const PluginsArgs& args);

@@ -11,12 +11,48 @@
 #include "intent/intent_command.h"
 #include "eval/eval_command.h"
 #include "primgrasp/error.h"
+#include "primgrasp/log.h"
+#include "primgrasp/provenance.h"
+
+namespace {
+
+// "primgrasp detect --help": the help of the deepest subcommand the failed parse got to.
+std::string help_command(const CLI::App& app) {
+  std::string command = "primgrasp";
+  const CLI::App* current = &app;
+  while (!current->get_subcommands().empty()) {
+    current = current->get_subcommands().front();
+    command += " " + current->get_name();
+  }
+  return command + " --help";
+}
+
+// Every library message at or above `threshold` as one stderr line "primgrasp: [info] ...".
+void install_log_handler(primgrasp::LogLevel threshold) {
+  primgrasp::set_log_handler(
+      [](primgrasp::LogLevel level, const std::string& message) {
+        std::cerr << "primgrasp: [" << primgrasp::to_string(level) << "] " << message << "\n";
+      },
+      threshold);
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace primgrasp::cli;
   CLI::App app{"primgrasp: grasp detection on geometric primitives from one 2.5D point cloud"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", std::string(kVersion));
+  app.set_version_flag("--version", std::string(primgrasp::library_version()));
+  // Logging (primgrasp/log.h) goes to stderr: warnings and errors by default, -v adds the
+  // detector's info lines, -q keeps errors only. Accepted before or after the subcommand.
+  app.fallthrough();
+  bool verbose = false, quiet = false;
+  CLI::Option* verbose_flag = app.add_flag(
+      "-v,--verbose", verbose,
+      "log to stderr: per detection the plane, cluster and object counts, each object's "
+      "selection decision and the stage timings");
+  app.add_flag("-q,--quiet", quiet, "log errors only (the intent subcommand's own --quiet wins)")
+      ->excludes(verbose_flag);
 
   DetectArgs detect;
   CLI::App* detect_cmd =
@@ -26,6 +62,8 @@ int main(int argc, char** argv) {
   detect_cmd->add_option("--output", detect.output, "write the JSON here (default: stdout)");
   detect_cmd->add_flag("--indices", detect.indices,
                        "include each object's indices into the input cloud");
+  detect_cmd->add_flag("--embed-config", detect.embed_config,
+                       "write the effective config whole (config.effective), not only its digest");
 
   PluginsArgs plugins;
   CLI::App* plugins_cmd = app.add_subcommand("plugins", "list the plugins on the search path");
@@ -64,10 +102,14 @@ int main(int argc, char** argv) {
   } catch (const CLI::Success& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::cerr << "primgrasp: " << e.what() << " (see primgrasp --help)\n";
+    std::cerr << "primgrasp: " << e.what() << " (see " << help_command(app) << ")\n";
     return kExitUsage;
   }
 
+  install_log_handler(verbose ? primgrasp::LogLevel::kInfo
+                      : quiet ? primgrasp::LogLevel::kError
+                              : primgrasp::LogLevel::kWarning);
+  set_quiet(quiet);
   try {
     if (*detect_cmd) return run_detect(detect);
     if (*plugins_cmd) return run_plugins(plugins);

@@ -103,7 +103,29 @@ TEST_F(CliTest, HelpAndUsageErrors) {
   const RunResult bad = run("detect");
   EXPECT_EQ(bad.code, 2);
   EXPECT_NE(bad.err.find("input"), std::string::npos) << bad.err;
-  EXPECT_EQ(run("frobnicate").code, 2);
+  // A usage error points at the help of the subcommand it is about.
+  EXPECT_NE(bad.err.find("(see primgrasp detect --help)"), std::string::npos) << bad.err;
+  const RunResult nested = run("eval scenes");
+  EXPECT_EQ(nested.code, 2);
+  EXPECT_NE(nested.err.find("(see primgrasp eval scenes --help)"), std::string::npos) << nested.err;
+  const RunResult top = run("frobnicate");
+  EXPECT_EQ(top.code, 2);
+  EXPECT_NE(top.err.find("(see primgrasp --help)"), std::string::npos) << top.err;
+}
+
+TEST_F(CliTest, EvalScenesHelpPromisesNoSvg) {
+  const RunResult r = run("eval scenes --help");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("scenes.json and scenes.csv"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("SVG"), std::string::npos) << r.out;
+}
+
+TEST_F(CliTest, ConfigCheckNamesTheGripperFile) {
+  const fs::path cfg = write("franka.yaml", "robot: franka_hand\n");
+  const RunResult r = run("config check '" + cfg.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("robot franka_hand (gripper file "), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("adapter parallel_gripper)"), std::string::npos) << r.out;
 }
 
 TEST_F(CliTest, MissingInputFile) {
@@ -270,6 +292,167 @@ TEST_F(CliTest, SynthThenDetectDemoScene) {
   const RunResult sum = run("summary '" + out.string() + "'");
   EXPECT_EQ(sum.code, 0) << sum.err;
   EXPECT_NE(sum.out.find("object 0"), std::string::npos) << sum.out;
+}
+
+// -v writes the detector's info lines to stderr (stdout keeps the JSON alone), no flag writes
+// nothing, -q silences the commands' own progress lines; PCL never prints.
+TEST_F(CliTest, VerboseAndQuietLogging) {
+  const fs::path scene = write("two.yaml",
+                               "seed: 5\nsensor: {width: 320, height: 240, fx: 262.5, fy: 262.5, "
+                               "cx: 159.5, cy: 119.5, noise: kinect}\n"
+                               "table: {size: [1.0, 0.8], center: [0, 0]}\nobjects:\n"
+                               "  - {type: sphere, radius: 0.04, position: [-0.1, 0.0]}\n"
+                               "  - {type: cylinder, radius: 0.035, height: 0.12, position: "
+                               "[0.1, 0.0]}\n");
+  const fs::path pcd = dir_ / "two.pcd";
+  const RunResult quiet = run("-q synth '" + scene.string() + "' --output '" + pcd.string() + "'");
+  ASSERT_EQ(quiet.code, 0) << quiet.err;
+  EXPECT_TRUE(quiet.err.empty()) << quiet.err;
+  const RunResult plain = run("detect '" + pcd.string() + "'");
+  ASSERT_EQ(plain.code, 0) << plain.err;
+  EXPECT_TRUE(plain.err.empty()) << plain.err;
+  const RunResult verbose = run("detect '" + pcd.string() + "' --verbose");
+  ASSERT_EQ(verbose.code, 0) << verbose.err;
+  EXPECT_EQ(json::parse(verbose.out)["objects"].size(), 2u);
+  for (const char* needle : {"primgrasp: [info] detect ", " inliers", "clusters, 2 objects",
+                             "primgrasp: [info] object 0: ", "primgrasp: [info] object 1: ",
+                             "primgrasp: [info] timing: "}) {
+    EXPECT_NE(verbose.err.find(needle), std::string::npos) << needle << " in:\n" << verbose.err;
+  }
+  EXPECT_EQ(verbose.err.find("[pcl::"), std::string::npos) << verbose.err;
+  EXPECT_EQ(run("-v -q detect '" + pcd.string() + "'").code, 2);
+}
+
+// A small frame of a ball and a can (320x240) for the output tests; returns the PCD.
+fs::path small_scene(const fs::path& dir) {
+  const fs::path scene = dir / "small.yaml";
+  std::ofstream(scene)
+      << "seed: 6\nsensor: {width: 320, height: 240, fx: 262.5, fy: 262.5, "
+         "cx: 159.5, cy: 119.5, noise: kinect}\n"
+         "table: {size: [1.0, 0.8], center: [0, 0]}\nobjects:\n"
+         "  - {type: sphere, radius: 0.04, position: [-0.1, 0.0]}\n"
+         "  - {type: cylinder, radius: 0.03, height: 0.12, position: [0.1, 0.0]}\n";
+  return scene;
+}
+
+// The output names what made it: version, robot adapter (Omega, tool frame), the plugins with
+// versions, the config's digest; --embed-config writes the effective config, which loads back
+// to the same digest.
+TEST_F(CliTest, DetectionIsSelfDescribing) {
+  const fs::path pcd = dir_ / "small.pcd";
+  ASSERT_EQ(
+      run("-q synth '" + small_scene(dir_).string() + "' --output '" + pcd.string() + "'").code, 0);
+  const fs::path franka = write("franka.yaml", "robot: franka_hand\n");
+  const RunResult r =
+      run("detect '" + pcd.string() + "' --config '" + franka.string() + "' --embed-config");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  expect_schema_valid(doc);
+  EXPECT_EQ(doc["schema_version"], "1.1");
+  std::string version = run("--version").out;
+  version.erase(version.find_last_not_of("\n") + 1);
+  EXPECT_EQ(doc["generator"]["version"], version);
+  const json& robot = doc["robot"];
+  EXPECT_EQ(robot["name"], "franka_hand");
+  EXPECT_EQ(robot["adapter"], "parallel_gripper");
+  EXPECT_NEAR(robot["max_opening"].get<double>(), 0.08, 1e-12);  // the gripper file's value
+  EXPECT_EQ(robot["tool_frame"]["approach"], "+z");              // its tool_frame
+  EXPECT_EQ(robot["tool_frame"]["closing"], "+y");
+  std::vector<std::string> names;
+  for (const json& p : doc["plugins"]) {
+    names.push_back(p["name"]);
+    EXPECT_FALSE(p["version"].get<std::string>().empty()) << p;
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"sphere", "cylinder", "box", "parallel_gripper"}));
+  EXPECT_EQ(doc["config"]["source"], franka.string());
+  ASSERT_TRUE(doc["config"].contains("effective"));
+
+  // The embedded config is a config file: it checks, and it gives the same digest.
+  const fs::path effective = write("effective.yaml", doc["config"]["effective"].dump(1));
+  EXPECT_EQ(run("config check '" + effective.string() + "'").code, 0);
+  const RunResult again =
+      run("detect '" + pcd.string() + "' --config '" + effective.string() + "'");
+  ASSERT_EQ(again.code, 0) << again.err;
+  const json doc2 = json::parse(again.out);
+  EXPECT_EQ(doc2["config"]["digest"], doc["config"]["digest"]);
+  EXPECT_FALSE(doc2["config"].contains("effective"));
+  const RunResult defaults = run("detect '" + pcd.string() + "'");
+  EXPECT_NE(json::parse(defaults.out)["config"]["digest"], doc["config"]["digest"]);
+  EXPECT_EQ(json::parse(defaults.out)["robot"]["name"], "parallel_gripper");
+}
+
+// Every pose is also position + orientation (xyzw, w >= 0), the same transform as the rows.
+TEST_F(CliTest, PosesAlsoAsPositionAndQuaternion) {
+  const fs::path pcd = dir_ / "small.pcd";
+  ASSERT_EQ(
+      run("-q synth '" + small_scene(dir_).string() + "' --output '" + pcd.string() + "'").code, 0);
+  const RunResult r = run("detect '" + pcd.string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const json doc = json::parse(r.out);
+  auto check = [](const json& owner, const std::string& name) {
+    const json& m = owner[name];
+    const json& p = owner[name + "_position"];
+    const json& q = owner[name + "_orientation"];
+    const double x = q[0], y = q[1], z = q[2], w = q[3];
+    EXPECT_NEAR(x * x + y * y + z * z + w * w, 1.0, 1e-12) << name;
+    EXPECT_GE(w, 0.0) << name;
+    // The rotation matrix of (x, y, z, w), row by row.
+    const double rot[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - z * w), 2 * (x * z + y * w)},
+                              {2 * (x * y + z * w), 1 - 2 * (x * x + z * z), 2 * (y * z - x * w)},
+                              {2 * (x * z - y * w), 2 * (y * z + x * w), 1 - 2 * (x * x + y * y)}};
+    for (int i = 0; i < 3; ++i) {
+      EXPECT_DOUBLE_EQ(p[i].get<double>(), m[i][3].get<double>()) << name;
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(rot[i][k], m[i][k].get<double>(), 1e-9) << name;
+    }
+  };
+  check(doc["frame"], "camera_to_base");
+  std::size_t grasps = 0;
+  for (const json& o : doc["objects"]) {
+    for (const json& g : o["grasps"]) {
+      check(g, "pose");
+      check(g, "pre_grasp");
+      ++grasps;
+    }
+  }
+  EXPECT_GT(grasps, 0u);
+}
+
+// summary and intent read schema 1.0 (no provenance, poses as rows only) and 1.1; another
+// version is an input error naming both.
+TEST_F(CliTest, SummaryAndIntentReadVersionsOneZeroAndOneOne) {
+  const fs::path pcd = dir_ / "small.pcd";
+  ASSERT_EQ(
+      run("-q synth '" + small_scene(dir_).string() + "' --output '" + pcd.string() + "'").code, 0);
+  const fs::path now = dir_ / "now.json";
+  ASSERT_EQ(run("detect '" + pcd.string() + "' --output '" + now.string() + "'").code, 0);
+  json old = json::parse(slurp(now));
+  old["schema_version"] = "1.0";
+  for (const char* key : {"generator", "robot", "plugins", "config"}) old.erase(key);
+  old["frame"].erase("camera_to_base_position");
+  old["frame"].erase("camera_to_base_orientation");
+  for (json& o : old["objects"]) {
+    for (json& g : o["grasps"]) {
+      for (const char* key :
+           {"pose_position", "pose_orientation", "pre_grasp_position", "pre_grasp_orientation"}) {
+        g.erase(key);
+      }
+    }
+  }
+  const fs::path then = write("then.json", old.dump());
+  const fs::path traj = write("traj.csv", "t,x,y,z,qx,qy,qz,qw\n0,0,0.4,0.5,0,0,0,1\n");
+  for (const fs::path& f : {now, then}) {
+    const RunResult sum = run("summary '" + f.string() + "'");
+    EXPECT_EQ(sum.code, 0) << f << ": " << sum.err;
+    EXPECT_NE(sum.out.find("object 0"), std::string::npos) << sum.out;
+    EXPECT_EQ(sum.out.find("robot parallel_gripper") != std::string::npos, f == now) << sum.out;
+    const RunResult intent = run("intent '" + f.string() + "' '" + traj.string() + "' --quiet");
+    EXPECT_EQ(intent.code, 0) << f << ": " << intent.err;
+  }
+  old["schema_version"] = "2.0";
+  const fs::path future = write("future.json", old.dump());
+  const RunResult r = run("intent '" + future.string() + "' '" + traj.string() + "'");
+  EXPECT_EQ(r.code, 3);
+  EXPECT_NE(r.err.find("\"1.0\" or \"1.1\""), std::string::npos) << r.err;
 }
 
 TEST_F(CliTest, PluginWithWrongAbiOrNoEntryPointIsRefused) {
