@@ -15,12 +15,14 @@ echo "depends: $(dpkg-deb -f "$deb" Depends)"
 for dep in $(dpkg-deb -f "$deb" Depends | tr ',' '\n' | sed 's/(.*)//; s/|.*//; s/ //g'); do
   apt-cache show "$dep" > /dev/null 2>&1 || { echo "unknown dependency $dep" >&2; exit 1; }
 done
-dpkg-deb -c "$deb" | grep -q './usr/bin/primgrasp$' || { echo "no /usr/bin/primgrasp" >&2; exit 1; }
+dpkg-deb -c "$deb" > "$work/contents.txt"
+grep -q './usr/bin/primgrasp$' "$work/contents.txt" || { echo "no /usr/bin/primgrasp" >&2; exit 1; }
 dpkg-deb -x "$deb" "$work/root"
 pg=$work/root/usr/bin/primgrasp
 unset PRIMGRASP_PLUGIN_PATH
 "$pg" --version
-"$pg" plugins | grep -q ' sphere ' || { echo "packaged plugins not found" >&2; exit 1; }
+"$pg" plugins > "$work/plugins.txt"
+grep -q ' sphere ' "$work/plugins.txt" || { echo "packaged plugins not found" >&2; exit 1; }
 cd "$work"
 "$pg" synth "$work/root/usr/share/primgrasp/demo/scene.yaml" --output scene.pcd 2> /dev/null
 "$pg" detect scene.pcd --output detection.json
