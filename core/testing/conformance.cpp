@@ -715,8 +715,44 @@ std::vector<GraspRequest> robot_requests() {
   return v;
 }
 
-CheckResult check_robot_grasps(const RobotAdapter& robot, const Tolerances& tol) {
+CheckResult check_robot_hand(const RobotAdapter& robot, const Tolerances& tol) {
   CheckResult r;
+  HandVolume h;
+  try {
+    h = robot.hand_volume();
+  } catch (const std::exception& e) {
+    r.fail(std::string("hand_volume threw: ") + e.what());
+    return r;
+  }
+  const double omega = robot.max_opening();
+  for (const HandBox* b : {&h.palm, &h.fingers[0], &h.fingers[1]}) {
+    if (!b->center.allFinite() || !b->half_size.allFinite() || !(b->half_size.minCoeff() > 0)) {
+      r.fail("hand_volume: a box is not finite or not of positive size");
+      return r;
+    }
+  }
+  if (std::abs(h.approach.norm() - 1) > 1e-9 || std::abs(h.closing.norm() - 1) > 1e-9 ||
+      std::abs(h.approach.dot(h.closing)) > 1e-9) {
+    r.fail("hand_volume: approach and closing are not unit and orthogonal");
+  }
+  const double inner0 = h.fingers[0].center.dot(h.closing) +
+                        h.fingers[0].half_size.cwiseProduct(h.closing.cwiseAbs()).sum();
+  const double inner1 = h.fingers[1].center.dot(h.closing) -
+                        h.fingers[1].half_size.cwiseProduct(h.closing.cwiseAbs()).sum();
+  if (std::abs(inner1 - inner0 - omega) > tol.length || std::abs(inner0 + inner1) > tol.length) {
+    r.fail("hand_volume: the fingers' inner faces are not Omega apart around the approach axis");
+  }
+  if (!(h.finger_travel >= 0.0 && h.finger_travel <= 0.5 * omega + tol.length)) {
+    r.fail("hand_volume: finger_travel outside [0, Omega / 2]");
+  }
+  if (!(h.closing_force > 0.0) || !std::isfinite(h.closing_force)) {
+    r.fail("hand_volume: closing_force is not a positive number");
+  }
+  return r;
+}
+
+CheckResult check_robot_grasps(const RobotAdapter& robot, const Tolerances& tol) {
+  CheckResult r = check_robot_hand(robot, tol);
   if (!(robot.max_opening() > 0.0) || !(robot.min_opening() >= 0.0) ||
       robot.min_opening() > robot.max_opening() || !std::isfinite(robot.finger_offset())) {
     r.fail("openings/offset invalid: min " + std::to_string(robot.min_opening()) + ", max " +

@@ -112,6 +112,34 @@ TEST_P(Robots, LoadsByNameAndGivesValidPoses) {
 
 INSTANTIATE_TEST_SUITE_P(Shipped, Robots, ::testing::Values("mico", "franka_hand", "robotiq_2f85"));
 
+// The hand volume from the adapter's numbers (docs/robots.md, "Hand volume"): the Franka hand's
+// fingertips 0.0095 m past the TCP (finger joints 0.0584 m, TCP 0.1034 m, fingers 0.0545 m),
+// the inner faces Omega apart through g1 and g2, the palm behind the fingers' base.
+TEST(RobotsHand, FrankaHandVolumeFollowsItsFile) {
+  const auto robot = make_parallel_gripper(file_settings("franka_hand"));
+  const HandVolume h = robot->hand_volume();
+  // Double arithmetic on O(0.1) lengths: 1e-12 is far above rounding.
+  EXPECT_LT((h.approach - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+  EXPECT_LT((h.closing - Eigen::Vector3d::UnitY()).norm(), 1e-12);
+  const HandBox& f1 = h.fingers[1];
+  EXPECT_NEAR(f1.center.z() + f1.half_size.z(), -0.045 + 0.0545, 1e-12);  // the tip
+  EXPECT_NEAR(f1.center.y() - f1.half_size.y(), 0.04, 1e-12);             // inner face: Omega / 2
+  EXPECT_NEAR(h.fingers[0].center.y() + h.fingers[0].half_size.y(), -0.04, 1e-12);
+  EXPECT_NEAR(2 * f1.half_size.y(), 0.0152, 1e-12);
+  EXPECT_NEAR(h.palm.center.z() + h.palm.half_size.z(), -0.045, 1e-12);  // the fingers' base
+  EXPECT_NEAR(2 * h.palm.half_size.z(), 0.0584, 1e-12);
+  EXPECT_NEAR(2 * h.palm.half_size.y(), 0.18, 1e-12);
+  EXPECT_NEAR(h.finger_travel, 0.04, 1e-12);
+  EXPECT_EQ(h.closing_force, 70.0);
+}
+
+TEST(RobotsHand, MicoClosesAlongItsXWithTheFingertips42mmPastTheEndEffector) {
+  const HandVolume h = make_mico(nlohmann::json::object())->hand_volume();
+  EXPECT_LT((h.closing - Eigen::Vector3d::UnitX()).norm(), 1e-12);
+  EXPECT_NEAR(h.fingers[1].center.z() + h.fingers[1].half_size.z(), -0.045 + 0.087, 1e-12);
+  EXPECT_NEAR(h.fingers[1].center.x() - h.fingers[1].half_size.x(), 0.068, 1e-12);
+}
+
 TEST(RobotsConfig, MicoClosesAlongKinovaX) {
   // kinova-ros m1n6s200: the fingers sit at +/-y of link_6, which is x of the end effector.
   const auto mico = make_mico(nlohmann::json::object());

@@ -30,7 +30,7 @@ class IntentScorer;
 
 // The version of this ABI; a plugin built against another is refused. CHANGELOG.md lists what
 // each version changed.
-inline constexpr std::uint32_t kPluginAbiVersion = 5;
+inline constexpr std::uint32_t kPluginAbiVersion = 6;
 
 enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2, kIntentScorer = 3 };
 // "primitive", "robot", "intent_scorer"

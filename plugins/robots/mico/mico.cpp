@@ -21,6 +21,11 @@ const nlohmann::json& defaults() {
       {"palm_depth", 0.115},     // link_6 origin to the finger joints, 0.11482 m
       {"finger_offset", 0.0},    // the end-effector origin is where the closed fingers meet
       {"pre_grasp_distance", 0.10},
+      {"finger_base_offset", -0.045},  // finger joints 0.115 m, end effector 0.160 m past link_6
+      {"finger_thickness", 0.01},      // not in the URDF: assumed
+      {"palm_width", 0.156},           // not in the URDF: max_opening + 2 finger_thickness
+      {"palm_height", 0.08},           // not in the URDF: assumed, about the wrist's diameter
+      {"closing_force", 25.0},         // not in the URDF: assumed (docs/robots.md)
       {"tool_frame", {{"approach_axis", "+z"}, {"closing_axis", "+x"}}},
   };
   return kDefaults;
@@ -55,6 +60,7 @@ class Mico final : public RobotAdapter {
   double min_opening() const override { return hand_->min_opening(); }
   double finger_offset() const override { return hand_->finger_offset(); }
   Grasp make_grasp(const GraspRequest& r) const override { return hand_->make_grasp(r); }
+  HandVolume hand_volume() const override { return hand_->hand_volume(); }
 
  private:
   std::string name_ = "mico";

@@ -21,6 +21,10 @@ constexpr double kFingerLength = 0.045;
 constexpr double kFingerWidth = 0.02;
 constexpr double kPalmDepth = 0.06;
 constexpr double kPreGraspDistance = 0.10;
+constexpr double kFingerThickness = 0.01;
+constexpr double kFingerBaseOffset = 0.0;
+constexpr double kPalmHeight = 0.05;
+constexpr double kClosingForce = 40.0;
 
 const char* const kSchema = R"json({
   "$schema": "http://json-schema.org/draft-07/schema#",
@@ -39,6 +43,16 @@ const char* const kSchema = R"json({
       "description": "finger width across the closing direction, m"},
     "palm_depth": {"type": "number", "minimum": 0, "default": 0.06,
       "description": "depth of the palm behind the fingers, m"},
+    "finger_thickness": {"type": "number", "exclusiveMinimum": 0, "default": 0.01,
+      "description": "finger thickness along the closing direction, m"},
+    "finger_base_offset": {"type": "number", "default": 0.0,
+      "description": "where the fingers leave the palm: distance from the tool-frame origin along the approach, m (negative: behind the origin); the tips are finger_length beyond it"},
+    "palm_width": {"type": "number", "exclusiveMinimum": 0,
+      "description": "palm size along the closing direction, m; default max_opening + 2 finger_thickness"},
+    "palm_height": {"type": "number", "exclusiveMinimum": 0, "default": 0.05,
+      "description": "palm size across the approach and closing directions, m"},
+    "closing_force": {"type": "number", "exclusiveMinimum": 0, "default": 40.0,
+      "description": "force the fingers squeeze an object with, N"},
     "finger_offset": {"type": "number", "minimum": 0,
       "description": "|g'_p - g_p|: how far past g_p the fingers reach along the approach, m; default half of finger_length"},
     "pre_grasp_distance": {"type": "number", "minimum": 0, "default": 0.1,
@@ -97,6 +111,7 @@ class ParallelGripper final : public RobotAdapter {
     const double finger_width = number(c, "finger_width");
     const double palm_depth = number(c, "palm_depth");
     if (!(max_opening_ > 0)) bad("max_opening", "a number > 0", c.at("max_opening"));
+    check_hand_keys(c);
     if (!(min_opening_ >= 0 && min_opening_ <= max_opening_)) {
       std::ostringstream e;
       e << "a number in [0, max_opening = " << max_opening_ << "]";
@@ -117,12 +132,14 @@ class ParallelGripper final : public RobotAdapter {
           "an axis other than approach_axis " + tf.at("approach_axis").get<std::string>(),
           tf.at("closing_axis"));
     }
+    hand_ = build_hand(c, finger_length, finger_width, palm_depth);
   }
 
   const std::string& name() const override { return name_; }
   double max_opening() const override { return max_opening_; }
   double min_opening() const override { return min_opening_; }
   double finger_offset() const override { return finger_offset_; }
+  HandVolume hand_volume() const override { return hand_; }
 
   Grasp make_grasp(const GraspRequest& r) const override {
     Grasp g;
@@ -174,6 +191,46 @@ class ParallelGripper final : public RobotAdapter {
   double pre_grasp_distance_ = kPreGraspDistance;
   SignedAxis approach_{2, 1.0};
   SignedAxis closing_{1, 1.0};
+  HandVolume hand_;
+
+  static void check_hand_keys(const nlohmann::json& c) {
+    for (const char* key : {"finger_thickness", "palm_width", "palm_height", "closing_force"}) {
+      if (!(number(c, key) > 0)) bad(key, "a number > 0", c.at(key));
+    }
+    (void)number(c, "finger_base_offset");
+  }
+
+  // The palm and the two open fingers as boxes of the tool frame (docs/robots.md, "Hand
+  // volume"): the fingers run from finger_base_offset to finger_base_offset + finger_length
+  // along the approach, their inner faces Omega apart; the palm lies behind the fingers' base.
+  HandVolume build_hand(const nlohmann::json& c, double finger_length, double finger_width,
+                        double palm_depth) const {
+    const Eigen::Vector3d a = approach_.sign * Eigen::Vector3d::Unit(approach_.index);
+    const Eigen::Vector3d k = closing_.sign * Eigen::Vector3d::Unit(closing_.index);
+    const int across = 3 - approach_.index - closing_.index;
+    const double base = number(c, "finger_base_offset");
+    const double thickness = number(c, "finger_thickness");
+    HandVolume h;
+    h.approach = a;
+    h.closing = k;
+    h.closing_force = number(c, "closing_force");
+    h.finger_travel = 0.5 * (max_opening_ - min_opening_);
+    Eigen::Vector3d half = Eigen::Vector3d::Zero();
+    half[approach_.index] = 0.5 * finger_length;
+    half[closing_.index] = 0.5 * thickness;
+    half[across] = 0.5 * finger_width;
+    for (int f = 0; f < 2; ++f) {
+      const double side = f == 0 ? -1.0 : 1.0;  // finger 0 holds g1, at -closing
+      h.fingers[f].center =
+          (base + 0.5 * finger_length) * a + side * (0.5 * max_opening_ + 0.5 * thickness) * k;
+      h.fingers[f].half_size = half;
+    }
+    h.palm.center = (base - 0.5 * palm_depth) * a;
+    h.palm.half_size[approach_.index] = 0.5 * palm_depth;
+    h.palm.half_size[closing_.index] = 0.5 * number(c, "palm_width");
+    h.palm.half_size[across] = 0.5 * number(c, "palm_height");
+    return h;
+  }
 };
 
 std::unique_ptr<RobotAdapter> factory(const nlohmann::json& config) {
@@ -201,6 +258,16 @@ nlohmann::json parallel_gripper_defaults(const nlohmann::json& config) {
   fill("finger_width", kFingerWidth);
   fill("palm_depth", kPalmDepth);
   fill("pre_grasp_distance", kPreGraspDistance);
+  fill("finger_thickness", kFingerThickness);
+  fill("finger_base_offset", kFingerBaseOffset);
+  fill("palm_height", kPalmHeight);
+  fill("closing_force", kClosingForce);
+  if (!c.contains("palm_width")) {
+    const nlohmann::json& o = c["max_opening"];
+    const nlohmann::json& t = c["finger_thickness"];
+    c["palm_width"] = (o.is_number() ? o.get<double>() : kMaxOpening) +
+                      2.0 * (t.is_number() ? t.get<double>() : kFingerThickness);
+  }
   if (!c.contains("finger_offset")) {
     const nlohmann::json& fl = c["finger_length"];
     c["finger_offset"] = fl.is_number() ? 0.5 * fl.get<double>() : 0.5 * kFingerLength;

@@ -222,9 +222,15 @@ CheckResult check_thread_safe(const Primitive& p, const RobotAdapter& robot,
 // is not quite orthogonal to the approach, and an object wider than most grippers.
 std::vector<GraspRequest> robot_requests();
 
+// The hand volume: finite boxes of positive size, approach and closing unit and orthogonal,
+// the fingers' inner faces Omega apart along the closing direction and centred on the approach
+// axis, finger_travel in [0, Omega / 2], a positive closing force.
+CheckResult check_robot_hand(const RobotAdapter& robot, const Tolerances& tol);
+
 // Every request: check_grasp, plus g'_p = g_p + finger_offset * approach, g2 - g1 along the
 // closing direction orthogonalised against the approach, a pose column along +/-approach and
-// one along +/-closing, fits_gripper == (min_opening <= width <= max_opening or width NaN).
+// one along +/-closing, fits_gripper == (min_opening <= width <= max_opening or width NaN); and
+// check_robot_hand.
 CheckResult check_robot_grasps(const RobotAdapter& robot, const Tolerances& tol);
 
 CheckResult check_robot_deterministic(const RobotAdapter& robot);

@@ -8,4 +8,9 @@ finger_width: 0.022        # finger pad across the closing direction
 palm_depth: 0.0549         # base link (coupling side) to the knuckle axes
 finger_offset: 0.130       # base link to the pad centre, open: the pose is the base link
 pre_grasp_distance: 0.10
+finger_thickness: 0.0127   # finger pad box 0.00635 m and the inner finger behind it (assumed as thick)
+finger_base_offset: 0.0549 # the fingers leave the palm at the knuckle axes
+palm_width: 0.1104         # max_opening + 2 finger_thickness (assumed)
+palm_height: 0.075         # assumed
+closing_force: 235.0       # the largest grip force of the 2F-85, N
 tool_frame: {approach_axis: "+z", closing_axis: "+y"}
