@@ -19,6 +19,7 @@ set(PRIMGRASP_STAGE_DIRS
   filtering   # radius outlier removal, MLS smoothing
   segmentation  # the scene stages chained: input cloud -> object clusters
   selection   # surface variation and Delta (Sec. IV-A)
+  collision   # the grasps' hand volume against the scene, the grasp order
   detector    # the whole pipeline
   output      # detection JSON
   intent      # shared control: intent tracker and scorer loading (docs/intent.md)

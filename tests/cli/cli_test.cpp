@@ -348,7 +348,7 @@ TEST_F(CliTest, DetectionIsSelfDescribing) {
   ASSERT_EQ(r.code, 0) << r.err;
   const json doc = json::parse(r.out);
   expect_schema_valid(doc);
-  EXPECT_EQ(doc["schema_version"], "1.1");
+  EXPECT_EQ(doc["schema_version"], "1.2");
   std::string version = run("--version").out;
   version.erase(version.find_last_not_of("\n") + 1);
   EXPECT_EQ(doc["generator"]["version"], version);

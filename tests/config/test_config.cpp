@@ -232,7 +232,9 @@ TEST_F(Config, UnknownCoreKey) {
   EXPECT_EQ(error_of("frame:\n  mode: support_plane\n  modee: camera_to_base\n"),
             "`frame.modee`: unknown key (expected one of: camera_to_base, mode), at deploy.yaml:3");
   const std::string e = error_of("clustering: {}\nclusterin: {}\n");
-  EXPECT_EQ(e.rfind("`clusterin`: unknown key (expected one of: clustering, frame,", 0), 0u) << e;
+  EXPECT_EQ(e.rfind("`clusterin`: unknown key (expected one of: clustering, collision, frame,", 0),
+            0u)
+      << e;
   EXPECT_NE(
       e.find("or a configured plugin: sphere, cylinder, box, parallel_gripper), at deploy.yaml:2"),
       std::string::npos)

@@ -29,6 +29,7 @@ struct DeploymentConfig {
   OutlierRemovalOptions outlier_removal;
   SmoothingOptions smoothing;
   SelectionOptions selection;
+  CollisionOptions collision;
   // Threads per frame for the per-cluster stages (filtering, selection, fit, grasps); 1 (the
   // default) runs them in order on the caller's thread. Results do not depend on it.
   int threads = 1;

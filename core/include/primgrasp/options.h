@@ -94,4 +94,16 @@ struct SelectionOptions {
   double fit_margin = 0.05;      // fraction of the cluster an alternative must win by
 };
 
+// The grasps' collision check (docs/frames.md, "Collision check"): each grasp's hand volume
+// (RobotAdapter::hand_volume), swept along the approach from the pre-grasp to the grasp, against
+// the support plane and the scene points outside the grasped object's closing region.
+struct CollisionOptions {
+  bool enabled = true;
+  // kKeep: every grasp stays, marked; kDrop: a colliding grasp is left out of the output.
+  enum class Action { kKeep, kDrop };
+  Action action = Action::kKeep;
+  double margin = 0.005;  // m, the hand's boxes grown by this on every side
+  int min_points = 3;     // fewer scene points inside the volume do not count (sensor noise)
+};
+
 }  // namespace primgrasp

@@ -12,8 +12,8 @@ namespace primgrasp {
 
 // The version detection_to_json writes; detection_from_json reads it and every earlier one
 // (kDetectionSchemaVersionsRead; docs/cli.md lists what each added).
-inline constexpr const char* kDetectionSchemaVersion = "1.1";
-inline constexpr const char* kDetectionSchemaVersionsRead[] = {"1.0", "1.1"};
+inline constexpr const char* kDetectionSchemaVersion = "1.2";
+inline constexpr const char* kDetectionSchemaVersionsRead[] = {"1.0", "1.1", "1.2"};
 
 struct DetectionJsonOptions {
   bool indices = false;       // each object's `indices` into the input cloud

@@ -86,6 +86,20 @@ struct GraspRequest {
   double object_width = kNaN;  // extent of the object between the fingers, m (NaN: unknown)
 };
 
+// What the detector's collision check found for one grasp (docs/frames.md, "Collision check"):
+// the hand volume swept from the pre-grasp to the grasp against the scene.
+struct GraspCollision {
+  bool checked = false;        // false: not checked (collision.enabled false, or an old file)
+  bool free = true;            // nothing below is hit
+  bool support_plane = false;  // the hand reaches below the support plane
+  bool own_object = false;     // the palm or a finger meets the object's own points
+  std::vector<int> objects;    // ids of the other detected objects the hand meets, ascending
+  bool unsegmented = false;    // it meets scene points that belong to no object
+  // m, how far the hand moves from the pre-grasp along the approach before it first hits
+  // something: the pre-grasp distance when free, 0 when the pre-grasp itself collides
+  double travel = kNaN;
+};
+
 // A grasp candidate (Fig. 3 of the paper), ready as a motion-planning goal.
 struct Grasp {
   GraspKind kind = GraspKind::kTop;
@@ -99,6 +113,7 @@ struct Grasp {
   double object_width = kNaN;                               // m, as requested
   bool fits_gripper = true;  // object_width within the gripper's opening range
   double score = 1.0;        // in [0, 1]; 1 when the strategy does not rank its grasps
+  GraspCollision collision;
 };
 
 // Per-stage wall time in milliseconds, in pipeline order.
@@ -129,6 +144,9 @@ struct DetectedObject {
   std::optional<PrimitiveModel> primitive;  // absent when no primitive was fitted
   std::string no_primitive_reason;          // non-empty exactly when `primitive` is absent
   std::vector<Grasp> grasps;
+  // Indices into `grasps`, best first (docs/frames.md, "Grasp order"): collision-free grasps
+  // that fit the gripper first, then by the strategy's order; a robot takes the first.
+  std::vector<int> grasp_order;
 };
 
 struct InputInfo {

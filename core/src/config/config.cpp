@@ -159,6 +159,12 @@ void apply_core(const json& j, DeploymentConfig& c) {
                            : SelectionOptions::Method::kCompare;
   c.selection.fit_tolerance = se["fit_tolerance"].get<double>();
   c.selection.fit_margin = se["fit_margin"].get<double>();
+  const json& co = j["collision"];
+  c.collision.enabled = co["enabled"].get<bool>();
+  c.collision.action = co["action"].get<std::string>() == "drop" ? CollisionOptions::Action::kDrop
+                                                                 : CollisionOptions::Action::kKeep;
+  c.collision.margin = co["margin"].get<double>();
+  c.collision.min_points = co["min_points"].get<int>();
   c.primitives = j["primitives"].get<std::vector<std::string>>();
   c.robot = j["robot"].get<std::string>();
 }

@@ -16,6 +16,7 @@
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
 #include "primgrasp/thread_scratch.h"
+#include "collision/collision.h"
 #include "detector/detection_log.h"
 #include "detector/provenance.h"
 #include "detector/task_queue.h"
@@ -321,6 +322,7 @@ class Detector::Impl::FrameRun {
     take_scene();
     write_schedule();
     sum_object_times();
+    check_collisions();
     detection_.total_ms = ms_since(t_start_);
     internal::log_detection(detection_, num_raw_);
     return std::move(detection_);
@@ -566,6 +568,14 @@ class Detector::Impl::FrameRun {
     for (std::size_t p = 0; p < rate.size(); ++p) {
       if (rate[p] > 0.0) im_.ms_per_point[p] = rate[p];
     }
+  }
+
+  // Each grasp's hand against the scene, and each object's grasp order (core/src/collision).
+  void check_collisions() {
+    const auto t0 = Clock::now();
+    internal::check_collisions(cloud_, im_.config.collision, im_.config.workspace.min.z(),
+                               *im_.robot, detection_);
+    add_time(detection_.timing_ms, "collision", ms_since(t0));
   }
 
   // Each object's stage times, summed in object order.

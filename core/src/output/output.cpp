@@ -47,6 +47,12 @@ void put_transform(json& j, const std::string& name, const Eigen::Matrix4d& m) {
   j[name + "_orientation"] = quaternion_xyzw(m);
 }
 
+json collision_json(const GraspCollision& c) {
+  return json{
+      {"free", c.free},       {"support_plane", c.support_plane}, {"own_object", c.own_object},
+      {"objects", c.objects}, {"unsegmented", c.unsegmented},     {"travel", number(c.travel)}};
+}
+
 json grasp_json(const Grasp& g) {
   json j{{"kind", to_string(g.kind)},       {"label", g.label}, {"g_p", vec(g.g_p)},
          {"g_p_offset", vec(g.g_p_offset)}, {"g1", vec(g.g1)},  {"g2", vec(g.g2)}};
@@ -55,6 +61,7 @@ json grasp_json(const Grasp& g) {
   j["object_width"] = number(g.object_width);
   j["fits_gripper"] = g.fits_gripper;
   j["score"] = number(g.score);
+  if (g.collision.checked) j["collision"] = collision_json(g.collision);
   return j;
 }
 
@@ -118,6 +125,8 @@ json object_json(const DetectedObject& o, bool with_indices) {
   json grasps = json::array();
   for (const Grasp& g : o.grasps) grasps.push_back(grasp_json(g));
   obj["grasps"] = std::move(grasps);
+  // The detector orders every object's grasps; a Detection built otherwise may have no order.
+  if (o.grasp_order.size() == o.grasps.size()) obj["grasp_order"] = o.grasp_order;
   return obj;
 }
 

@@ -112,7 +112,43 @@ class Reader {
       out.fits_gripper = boolean(g["fits_gripper"], join(p, "fits_gripper"));
     }
     if (g.contains("score")) out.score = number(g["score"], join(p, "score"), true);
+    if (g.contains("collision")) out.collision = collision(g["collision"], join(p, "collision"));
     return out;
+  }
+
+  // A grasp's `collision` (schema 1.2); absent in 1.0 and 1.1 files: not checked.
+  GraspCollision collision(const json& c, const std::string& p) const {
+    if (!c.is_object()) fail(p, "a collision object", &c);
+    GraspCollision out;
+    out.checked = true;
+    out.free = boolean(at(c, p, "free"), join(p, "free"));
+    out.support_plane = boolean(at(c, p, "support_plane"), join(p, "support_plane"));
+    out.own_object = boolean(at(c, p, "own_object"), join(p, "own_object"));
+    out.objects = indices(at(c, p, "objects"), join(p, "objects"));
+    out.unsegmented = boolean(at(c, p, "unsegmented"), join(p, "unsegmented"));
+    out.travel = number(at(c, p, "travel"), join(p, "travel"), true);
+    return out;
+  }
+
+  // An object's `grasp_order` (schema 1.2): a permutation of its grasps' indices; an older file
+  // has none and gets the grasps in the order the file lists them.
+  std::vector<int> grasp_order(const json& o, const std::string& p, std::size_t grasps) const {
+    std::vector<int> order;
+    if (!o.contains("grasp_order")) {
+      for (std::size_t g = 0; g < grasps; ++g) order.push_back(static_cast<int>(g));
+      return order;
+    }
+    order = indices(o["grasp_order"], join(p, "grasp_order"));
+    std::vector<bool> seen(grasps, false);
+    for (int g : order) {
+      if (static_cast<std::size_t>(g) >= grasps || seen[static_cast<std::size_t>(g)]) {
+        fail(join(p, "grasp_order"), "each grasp index once", &o["grasp_order"]);
+      }
+      seen[static_cast<std::size_t>(g)] = true;
+    }
+    if (order.size() != grasps)
+      fail(join(p, "grasp_order"), "each grasp index once", &o["grasp_order"]);
+    return order;
   }
 
   PrimitiveModel primitive(const json& m, const std::string& p) const {
@@ -185,6 +221,7 @@ class Reader {
       for (std::size_t g = 0; g < grasps.size(); ++g) {
         obj.grasps.push_back(grasp(grasps[g], join(p, "grasps[" + std::to_string(g) + "]")));
       }
+      obj.grasp_order = grasp_order(o, p, obj.grasps.size());
       out.objects.push_back(std::move(obj));
     }
     if (d.contains("timing_ms") && d["timing_ms"].is_object()) {
