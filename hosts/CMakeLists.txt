@@ -1,3 +1,5 @@
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
   add_subdirectory(cli)
 endif()
+# The grasp simulation (MuJoCo): pg_sim and primgrasp_sim, after cli/ for pg_eval.
+add_subdirectory(sim)

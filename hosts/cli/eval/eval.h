@@ -191,4 +191,25 @@ std::string confusion_svg(const std::vector<std::vector<int>>& matrix);
 std::string scene_svg(const PointCloud& cloud, const Detection& detection, const std::string& title,
                       double fx = 525, double fy = 525, double cx = 319.5, double cy = 239.5);
 
+// A convex solid of a simulated frame: points on it (base frame) whose projection's hull is its
+// silhouette, and its fill colour.
+struct SvgSolid {
+  std::vector<Eigen::Vector3d> points;
+  std::string colour = "#999999";
+  bool background = false;  // drawn before every other solid (a table)
+};
+// The solids seen from a pinhole camera at `camera_to_base` (intrinsics fx, fy, cx, cy), each
+// drawn as its silhouette, farthest first, on a `width` x `height` px image (a larger fx, fy
+// with cx, cy moved zooms in).
+std::string solids_svg(const std::vector<SvgSolid>& solids, const Eigen::Matrix4d& camera_to_base,
+                       const std::string& title, double fx = 525, double fy = 525,
+                       double cx = 319.5, double cy = 239.5, int width = 640, int height = 480);
+// A horizontal bar chart of percentages (0..100): one row per label, one bar per series.
+struct BarSeries {
+  std::string name, colour;
+  std::vector<double> percent;  // per label; NaN: no bar
+};
+std::string bar_chart_svg(const std::vector<std::string>& labels,
+                          const std::vector<BarSeries>& series, const std::string& title);
+
 }  // namespace primgrasp::eval

@@ -1,5 +1,12 @@
 #include "eval_command.h"
 
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+
 #include <CLI/CLI.hpp>
 
 namespace primgrasp::eval {
@@ -23,6 +30,37 @@ void catalogue_options(CLI::App* cmd, EvalArgs& a) {
       ->check(CLI::Range(1, 64));
   cmd->add_option("--objects", a.objects, "only these catalogue names (comma separated)")
       ->delimiter(',');
+}
+
+// A subcommand whose arguments all go to primgrasp_sim (its --help too).
+CLI::App* forwarded(CLI::App* eval, const char* name, const char* what) {
+  CLI::App* cmd = eval->add_subcommand(name, what);
+  cmd->set_help_flag();
+  cmd->allow_extras();
+  cmd->prefix_command();
+  return cmd;
+}
+
+// Replaces this process by primgrasp_sim beside it; returns only when that fails.
+int run_simulator(const char* command, const std::vector<std::string>& args) {
+  std::error_code ec;
+  const std::filesystem::path self = std::filesystem::read_symlink("/proc/self/exe", ec);
+  const std::filesystem::path sim = self.parent_path() / "primgrasp_sim";
+  if (ec || !std::filesystem::exists(sim)) {
+    std::cerr << "primgrasp: error: the simulation executable " << sim.string()
+              << " is missing (it is built with MuJoCo, libmujoco-dev)\n";
+    return 1;
+  }
+  std::vector<std::string> words{sim.string(), command};
+  words.insert(words.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& w : words) argv.push_back(w.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  execv(sim.c_str(), argv.data());
+  std::cerr << "primgrasp: error: cannot run " << sim.string() << ": " << std::strerror(errno)
+            << "\n";
+  return 1;
 }
 
 }  // namespace
@@ -51,6 +89,11 @@ EvalCommand::EvalCommand(CLI::App& app) {
   common(report_, args_, "results.md and results/ (default: docs)");
   catalogue_options(report_, args_);
   report_->add_option("--scenes", args_.files, "mOSD files (default: DATA/scenes/mosd/*.pcd)");
+  execute_ = forwarded(eval_, "execute",
+                       "execute a scene's grasps in the MuJoCo simulation (docs/execution.md)");
+  execution_ =
+      forwarded(eval_, "execution",
+                "the execution benchmark: writes results-execution.md (docs/execution.md)");
 }
 
 bool EvalCommand::selected() const {
@@ -61,6 +104,8 @@ int EvalCommand::run() {
   if (classify_->parsed()) return run_eval_catalogue(args_, true, false);
   if (grasps_->parsed()) return run_eval_catalogue(args_, false, true);
   if (scenes_->parsed()) return run_eval_scenes(args_);
+  if (execute_->parsed()) return run_simulator("execute", execute_->remaining());
+  if (execution_->parsed()) return run_simulator("report", execution_->remaining());
   args_.command_line = "primgrasp eval report";
   return run_eval_report(args_);
 }

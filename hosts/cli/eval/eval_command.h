@@ -1,4 +1,6 @@
-// `primgrasp eval classify|grasps|scenes|report` (docs/eval.md): registration with the CLI.
+// `primgrasp eval classify|grasps|scenes|report|execute|execution` (docs/eval.md,
+// docs/execution.md): registration with the CLI. `execute` and `execution` run the simulation's
+// own executable, primgrasp_sim, from beside this one, so that `primgrasp` never loads MuJoCo.
 #pragma once
 
 #include <string>
@@ -42,6 +44,8 @@ class EvalCommand {
   CLI::App* grasps_ = nullptr;
   CLI::App* scenes_ = nullptr;
   CLI::App* report_ = nullptr;
+  CLI::App* execute_ = nullptr;    // -> primgrasp_sim execute
+  CLI::App* execution_ = nullptr;  // -> primgrasp_sim report
 };
 
 }  // namespace primgrasp::eval

@@ -198,4 +198,123 @@ std::string scene_svg(const PointCloud& cloud, const Detection& d, const std::st
   return s.str();
 }
 
+namespace {
+
+// Convex hull of 2D points (Andrew's monotone chain), counter-clockwise.
+std::vector<Eigen::Vector2d> hull2d(std::vector<Eigen::Vector2d> p) {
+  std::sort(p.begin(), p.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  if (p.size() < 3) return p;
+  std::vector<Eigen::Vector2d> h(2 * p.size());
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a - o).x() * (b - o).y() - (a - o).y() * (b - o).x();
+  };
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    while (k >= 2 && cross(h[k - 2], h[k - 1], p[i]) <= 0) --k;
+    h[k++] = p[i];
+  }
+  for (std::size_t i = p.size() - 1, t = k + 1; i > 0; --i) {
+    while (k >= t && cross(h[k - 2], h[k - 1], p[i - 1]) <= 0) --k;
+    h[k++] = p[i - 1];
+  }
+  h.resize(k - 1);
+  return h;
+}
+
+// A solid's projected outline and mean depth.
+struct Drawn {
+  double depth = 0;
+  std::vector<Eigen::Vector2d> outline;
+  const SvgSolid* solid = nullptr;
+};
+
+std::vector<Drawn> project_solids(const std::vector<SvgSolid>& solids, const Projector& proj) {
+  std::vector<Drawn> drawn;
+  for (const SvgSolid& solid : solids) {
+    Drawn d;
+    d.solid = &solid;
+    std::vector<Eigen::Vector2d> uv;
+    for (const Eigen::Vector3d& p : solid.points) {
+      double u, v;
+      if (!proj(p, u, v)) continue;
+      uv.emplace_back(u, v);
+      d.depth += (proj.base_to_camera.topLeftCorner<3, 3>() * p).z();
+    }
+    if (uv.size() < 3) continue;
+    d.depth /= static_cast<double>(uv.size());
+    d.outline = hull2d(uv);
+    drawn.push_back(std::move(d));
+  }
+  // The background first, then the farthest first (painter's order).
+  std::sort(drawn.begin(), drawn.end(), [](const Drawn& a, const Drawn& b) {
+    if (a.solid->background != b.solid->background) return a.solid->background;
+    return a.depth > b.depth;
+  });
+  return drawn;
+}
+
+}  // namespace
+
+std::string solids_svg(const std::vector<SvgSolid>& solids, const Eigen::Matrix4d& camera_to_base,
+                       const std::string& title, double fx, double fy, double cx, double cy,
+                       int width, int height) {
+  const Projector proj{camera_to_base.inverse(), fx, fy, cx, cy};
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << width << "\" height=\""
+    << height + 24 << "\" viewBox=\"0 -24 " << width << " " << height + 24
+    << "\" font-family=\"sans-serif\">\n<rect x=\"0\" y=\"-24\" width=\"100%\" height=\"100%\" "
+       "fill=\"white\"/>\n<text x=\"4\" y=\"-8\" font-size=\"11\">"
+    << esc(title) << "</text>\n";
+  for (const Drawn& d : project_solids(solids, proj)) {
+    s << "<polygon points=\"";
+    for (std::size_t i = 0; i < d.outline.size(); ++i) {
+      s << (i ? " " : "") << std::fixed << std::setprecision(1) << d.outline[i].x() << ","
+        << d.outline[i].y();
+    }
+    s << "\" fill=\"" << d.solid->colour << "\" stroke=\"#333\" stroke-width=\"0.4\"/>\n";
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
+std::string bar_chart_svg(const std::vector<std::string>& labels,
+                          const std::vector<BarSeries>& series, const std::string& title) {
+  const int left = 170, bar = 9, gap = 6, plot = 420, top = 40;
+  const int row = bar * static_cast<int>(series.size()) + gap;
+  const int height = top + row * static_cast<int>(labels.size()) + 40;
+  std::ostringstream s;
+  s << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << left + plot + 30 << "\" height=\""
+    << height
+    << "\" font-family=\"sans-serif\">\n<rect width=\"100%\" height=\"100%\" "
+       "fill=\"white\"/>\n<text x=\"10\" y=\"18\" font-size=\"13\">"
+    << esc(title) << "</text>\n";
+  for (std::size_t k = 0; k < series.size(); ++k) {
+    s << "<rect x=\"" << left + 130 * k << "\" y=\"26\" width=\"10\" height=\"8\" fill=\""
+      << series[k].colour << "\"/><text x=\"" << left + 130 * k + 14
+      << "\" y=\"34\" font-size=\"10\">" << esc(series[k].name) << "</text>\n";
+  }
+  for (int p = 0; p <= 100; p += 25) {
+    const int x = left + plot * p / 100;
+    s << "<line x1=\"" << x << "\" y1=\"" << top << "\" x2=\"" << x << "\" y2=\"" << height - 30
+      << "\" stroke=\"#ddd\"/><text x=\"" << x << "\" y=\"" << height - 16
+      << "\" font-size=\"10\" text-anchor=\"middle\">" << p << "%</text>\n";
+  }
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    const int y = top + row * static_cast<int>(i);
+    s << "<text x=\"" << left - 6 << "\" y=\"" << y + row / 2 + 3
+      << "\" font-size=\"10\" text-anchor=\"end\">" << esc(labels[i]) << "</text>\n";
+    for (std::size_t k = 0; k < series.size(); ++k) {
+      const double v = i < series[k].percent.size() ? series[k].percent[i] : kNaN;
+      if (!std::isfinite(v)) continue;
+      s << "<rect x=\"" << left << "\" y=\"" << y + bar * static_cast<int>(k) << "\" width=\""
+        << std::fixed << std::setprecision(1) << plot * std::clamp(v, 0.0, 100.0) / 100
+        << "\" height=\"" << bar - 1 << "\" fill=\"" << series[k].colour << "\"/>\n";
+    }
+  }
+  s << "</svg>\n";
+  return s.str();
+}
+
 }  // namespace primgrasp::eval

@@ -1,0 +1,183 @@
+// The grasp simulation (docs/execution.md): one detected grasp on a can holds for 60 s; the
+// failure causes that are cheap to provoke are reached with the right cause; the command.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+
+#include "cli_runner.h"
+#include "execute.h"
+#include "primgrasp/output.h"
+
+namespace primgrasp::sim {
+namespace {
+
+// A 330 ml can upright at the table's centre (docs/synth.md), alone.
+const char* const kCan =
+    R"({"seed": 1, "objects": [{"type": "cylinder", "radius": 0.033, "height": 0.115,
+        "position": [0, 0]}]})";
+
+MassTable masses() {
+  return load_mass_table(default_mass_table_path());
+}
+
+// The can rendered and detected once with the MICO, for every test.
+struct Can {
+  Pipeline pipeline{"", "mico"};
+  RenderedScene scene = render_scene(kCan, "can", "", {"can_330ml"}, masses());
+  Can() { attach_detection(scene, pipeline.detector->detect(scene.render.cloud, "can")); }
+  const DetectedObject& object() const { return scene.detection.objects.at(0); }
+  // The object's grasp labelled `label`, in the world frame.
+  Grasp grasp(const std::string& label) const {
+    for (const Grasp& g : object().grasps) {
+      if (g.label == label) return to_world(g, scene.world_from_detection);
+    }
+    ADD_FAILURE() << "no grasp " << label;
+    return {};
+  }
+};
+const Can& can() {
+  static const Can c;
+  return c;
+}
+
+Grasp moved(Grasp g, const Eigen::Vector3d& by) {
+  g.pose.topRightCorner<3, 1>() += by;
+  g.pre_grasp.topRightCorner<3, 1>() += by;
+  return g;
+}
+
+TEST(Simulation, TheFirstDetectedGraspOfACanHoldsItFor60s) {
+  const Can& c = can();
+  ASSERT_EQ(c.scene.detection.objects.size(), 1u);
+  ASSERT_FALSE(c.object().grasp_order.empty());
+  const Grasp& first = c.object().grasps[static_cast<std::size_t>(c.object().grasp_order[0])];
+  Simulator sim(c.scene.scene, c.pipeline.robot->hand_volume(), ExecuteOptions{});
+  const GraspResult r = sim.execute(to_world(first, c.scene.world_from_detection), 0);
+  EXPECT_TRUE(r.success) << to_string(r.cause);
+  // Lifted by the 10 cm of the lift; held to the end of the 60 s hold.
+  EXPECT_GT(r.lift_height, 0.08);
+  EXPECT_GT(r.end_time, 60.0);
+  // The same grasp again: the same result, bit for bit (deterministic).
+  const GraspResult again = sim.execute(to_world(first, c.scene.world_from_detection), 0);
+  EXPECT_EQ(again.lift_height, r.lift_height);
+  EXPECT_EQ(again.steps, r.steps);
+}
+
+TEST(Simulation, AGraspMoved8cmOffItsObjectHasNothingBetweenItsFingers) {
+  const Can& c = can();
+  const Grasp top = c.grasp("top");
+  // Across the closing direction, horizontally: the fingers close on air beside the can.
+  const Eigen::Vector3d closing = (top.g2 - top.g1).normalized();
+  const Eigen::Vector3d off = Eigen::Vector3d::UnitZ().cross(closing).normalized() * 0.08;
+  Simulator sim(c.scene.scene, c.pipeline.robot->hand_volume(), ExecuteOptions{});
+  const GraspResult r = sim.execute(moved(top, off), 0);
+  EXPECT_FALSE(r.success);
+  EXPECT_EQ(r.cause, Cause::kEmptyAtClosing);
+  EXPECT_LT(r.lift_height, 0.001);  // still on the table
+}
+
+TEST(Simulation, AHandDrivenAlongTheTableIsAnApproachCollision) {
+  const Can& c = can();
+  Simulator sim(c.scene.scene, c.pipeline.robot->hand_volume(), ExecuteOptions{});
+  // The side grasp 5 cm lower: the palm (8 cm high) and the fingers sweep through the table.
+  const GraspResult r = sim.execute(moved(c.grasp("side"), {0, 0, -0.05}), 0);
+  EXPECT_EQ(r.cause, Cause::kApproachCollision);
+  EXPECT_EQ(r.hit, "table");
+}
+
+TEST(Simulation, AnObjectTooHeavyForTheGripSlipsDuringTheLift) {
+  const Can& c = can();
+  SimScene heavy = c.scene.scene;
+  heavy.objects.at(0).mass = 20.0;  // 196 N against the MICO's 2 x 25 N x friction 1
+  Simulator sim(heavy, c.pipeline.robot->hand_volume(), ExecuteOptions{});
+  const GraspResult r = sim.execute(c.grasp("top"), 0);
+  EXPECT_EQ(r.cause, Cause::kSlippedDuringLift);
+}
+
+TEST(Simulation, AnotherObjectInAFingersPathIsAnApproachCollision) {
+  const Can& c = can();
+  SimScene two = c.scene.scene;
+  const Grasp top = c.grasp("top");
+  SimObject block;
+  block.id = 1;
+  block.mass = 0.2;
+  Part p;
+  p.type = Part::Type::kBox;
+  p.size = {0.01, 0.01, 0.05};  // 10 cm tall: the fingers reach 4.2 cm below the can's top
+  p.position = top.g2;          // where finger 1 comes down
+  p.position.z() = 0.05;
+  block.parts.push_back(p);
+  block.center_of_mass = p.position;
+  two.objects.push_back(block);
+  Simulator sim(two, c.pipeline.robot->hand_volume(), ExecuteOptions{});
+  const GraspResult r = sim.execute(top, 0);
+  EXPECT_EQ(r.cause, Cause::kApproachCollision);
+  EXPECT_EQ(r.hit, "object 1");
+}
+
+TEST(Simulation, ABoxWiderThanOmegaIsNamedSo) {
+  const RenderedScene s = render_scene(
+      R"({"seed": 1, "objects": [{"type": "box", "size": [0.20, 0.05, 0.10], "position": [0, 0]}]})",
+      "wide box", "", {}, masses());
+  const Pipeline pipeline("", "mico");
+  GraspRequest q;  // top-down, closing across the 20 cm side (Omega 13.6 cm)
+  q.g_p = {0, 0, 0.10};
+  q.approach = -Eigen::Vector3d::UnitZ();
+  q.closing = Eigen::Vector3d::UnitX();
+  Simulator sim(s.scene, pipeline.robot->hand_volume(), ExecuteOptions{});
+  const GraspResult r = sim.execute(pipeline.robot->make_grasp(q), 0);
+  EXPECT_EQ(r.cause, Cause::kWiderThanOmega);
+  EXPECT_NEAR(r.object_width, 0.20, 0.002);
+}
+
+TEST(Simulation, TheMugScanIsCutIntoConvexPieces) {
+  const std::string mesh = std::string(PRIMGRASP_SHARED_DATA_DIR) + "/meshes/ycb/mug/textured.obj";
+  if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no shared data: " << mesh;
+  const RenderedScene s =
+      render_scene(R"({"seed": 1, "objects": [{"type": "mesh", "file": ")" + mesh +
+                       R"(", "position": [0, 0], "class": "cylinder"}]})",
+                   "mug", "", {"ycb_mug"}, masses());
+  const SimObject& o = s.scene.objects.at(0);
+  EXPECT_NEAR(o.mass, 0.118, 1e-9);  // YCB 025
+  EXPECT_GT(o.parts.size(), 20u);    // not one hull, which would fill the mug
+  for (const Part& p : o.parts) EXPECT_EQ(p.type, Part::Type::kMesh);
+}
+
+// `primgrasp eval execute` runs primgrasp_sim: a scene, a detection of it moved 8 cm, errors.
+TEST(ExecuteCommand, ExecutesADetectionFileAndNamesBadInput) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(PRIMGRASP_BINARY_DIR) / "tests" / "sim_cli";
+  fs::create_directories(dir);
+  std::ofstream(dir / "can.yaml") << kCan;
+  const std::string cli = std::string(PRIMGRASP_BINARY_DIR) + "/bin/primgrasp";
+  using cli_support::run_cli;
+  // The can's detection with every grasp moved 8 cm horizontally (diagonally, base frame).
+  Detection d = can().scene.detection;
+  for (DetectedObject& o : d.objects) {
+    for (Grasp& g : o.grasps) {
+      const Eigen::Vector3d by(0.0566, 0.0566, 0.0);
+      g.pose.topRightCorner<3, 1>() += by;
+      g.pre_grasp.topRightCorner<3, 1>() += by;
+    }
+  }
+  std::ofstream(dir / "moved.json") << detection_to_json(d, true).dump();
+  const auto r = run_cli(cli, dir,
+                         "eval execute '" + (dir / "can.yaml").string() +
+                             "' --robot mico --detection '" + (dir / "moved.json").string() +
+                             "' --output '" + (dir / "out.json").string() + "'");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const nlohmann::json out = nlohmann::json::parse(cli_support::slurp(dir / "out.json"));
+  ASSERT_GE(out.at("executed").get<int>(), 1);
+  EXPECT_EQ(out.at("succeeded").get<int>(), 0);
+  for (const nlohmann::json& g : out.at("grasps")) EXPECT_NE(g.at("cause"), "none");
+  const auto missing = run_cli(cli, dir, "eval execute '" + (dir / "none.yaml").string() + "'");
+  EXPECT_EQ(missing.code, 2);
+  EXPECT_NE(missing.err.find("none.yaml"), std::string::npos) << missing.err;
+  const auto bad_robot =
+      run_cli(cli, dir, "eval execute '" + (dir / "can.yaml").string() + "' --robot no_such_hand");
+  EXPECT_EQ(bad_robot.code, 4) << bad_robot.err;
+}
+
+}  // namespace
+}  // namespace primgrasp::sim
