@@ -19,11 +19,11 @@
 namespace primgrasp::sim {
 namespace {
 
-const std::vector<double> kYaws{0, 45, -45, 90};         // the Table V protocol (docs/eval.md)
-const std::vector<double> kDevMargins{0.0, 0.01, 0.02};  // m, besides the default
-constexpr unsigned kDevSeed0 = 1001;                     // development scenes' first seed
-constexpr double kGapMin = 0.01, kGapMax = 0.05;         // m between bounding circles
-constexpr double kAreaX = 0.30, kAreaY = 0.25;           // m, half sizes of the placement area
+const std::vector<double> kYaws{0, 45, -45, 90};          // the Table V protocol (docs/eval.md)
+const std::vector<double> kDevMargins{0.0, 0.005, 0.02};  // m, besides the default
+constexpr unsigned kDevSeed0 = 1001;                      // development scenes' first seed
+constexpr double kGapMin = 0.01, kGapMax = 0.05;          // m between bounding circles
+constexpr double kAreaX = 0.30, kAreaY = 0.25;            // m, half sizes of the placement area
 
 // The per-thread pipelines, by gripper name, or "mico/margin" for the development sweep.
 struct Worker {

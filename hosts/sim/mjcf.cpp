@@ -157,8 +157,9 @@ std::string scene_mjcf(const SimScene& scene, const HandVolume& hand,
   x << "<mujoco model=\"primgrasp\">\n"
     << "  <compiler angle=\"radian\" autolimits=\"true\"/>\n"
     << "  <option timestep=\"" << options.timestep
-    << "\" integrator=\"implicit\" cone=\"elliptic\" impratio=\"10\" noslip_iterations=\"5\"/>\n"
-    << "  <size nconmax=\"400\" njmax=\"2000\"/>\n"
+    << "\" integrator=\"Euler\" jacobian=\"sparse\" cone=\"elliptic\" impratio=\"10\" "
+       "noslip_iterations=\"5\"/>\n"
+    << "  <size nconmax=\"300\" njmax=\"600\"/>\n"
     << "  <default>\n"
     << "    <geom condim=\"4\" friction=\"" << options.friction_object
     << " 0.005 0.0001\" solref=\"0.01 1\" solimp=\"0.95 0.99 0.001\"/>\n"

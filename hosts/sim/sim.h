@@ -80,7 +80,8 @@ Eigen::Matrix4d world_from_detection(const nlohmann::json& truth,
 
 // The grasp sequence's timing and the physics settings (docs/execution.md, "Sequence").
 struct ExecuteOptions {
-  double timestep = 0.005;         // s
+  double timestep = 0.005;         // s, from the pre-grasp to the end of the lift
+  double hold_timestep = 0.01;     // s during the hold, when nothing moves but a slip
   double approach_speed = 0.10;    // m/s along the approach
   double lift_height = 0.10;       // m
   double lift_speed = 0.10;        // m/s

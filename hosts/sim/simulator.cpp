@@ -173,6 +173,7 @@ struct Simulator::Impl {
     m->body_quat[4 * hand_body + 2] = q.y();
     m->body_quat[4 * hand_body + 3] = q.z();
     mj_resetData(m, d);
+    steps = 0;
     for (int k = 0; k < 3; ++k) {
       d->qpos[slide_qpos[k]] = pose(k, 3);
       d->ctrl[act_slide[k]] = pose(k, 3);
@@ -181,7 +182,9 @@ struct Simulator::Impl {
     mj_forward(m, d);
   }
 
+  int steps = 0;  // since the last reset
   void step() {
+    ++steps;
     d->qfrc_applied[slide_dof[2]] = hand_weight;
     mj_step(m, d);
     for (const Frozen& f : frozen) {  // held where they rest
@@ -425,7 +428,7 @@ GraspResult Simulator::Impl::run(const Grasp& grasp, int target, Snapshot* befor
   r.object_width = width_between_fingers(grasp, target);
   const double omega = opening();
   reset(grasp, grasp.pre_grasp);
-  const int hold_steps = static_cast<int>(std::lround(options.hold_time / options.timestep));
+  const int hold_steps = static_cast<int>(std::lround(options.hold_time / options.hold_timestep));
   auto fail_on_width = [&](Cause otherwise) {
     r.cause = r.object_width > omega ? Cause::kWiderThanOmega : otherwise;
   };
@@ -442,7 +445,9 @@ GraspResult Simulator::Impl::run(const Grasp& grasp, int target, Snapshot* befor
       fail_on_width(Cause::kSlippedDuringLift);
     } else {
       freeze_others(target);
+      m->opt.timestep = options.hold_timestep;
       for (int k = 0; k < hold_steps; ++k) step();
+      m->opt.timestep = options.timestep;
       thaw();
       if (!held()) fail_on_width(Cause::kDroppedDuringHold);
     }
@@ -453,7 +458,7 @@ GraspResult Simulator::Impl::run(const Grasp& grasp, int target, Snapshot* befor
   r.success = r.cause == Cause::kNone;
   r.lift_height = lowest_point(target);
   r.end_time = d->time;
-  r.steps = static_cast<int>(std::lround(d->time / options.timestep));
+  r.steps = steps;
   if (after) *after = snapshot();
   r.cpu_s = thread_cpu_s() - cpu0;
   return r;
