@@ -23,6 +23,15 @@ std::unique_ptr<RobotAdapter> gripper() {
   return make_parallel_gripper(nlohmann::json::object());
 }
 
+// The check's options of these tests: a 5 mm margin, 3 points (not the defaults, which may
+// change with the development scenes).
+CollisionOptions options() {
+  CollisionOptions o;
+  o.margin = 0.005;
+  o.min_points = 3;
+  return o;
+}
+
 // A top grasp at g_p (base frame) closing along x.
 Grasp top_grasp(const RobotAdapter& robot, const Eigen::Vector3d& g_p) {
   GraspRequest q;
@@ -57,7 +66,7 @@ TEST(CollisionCheck, AGraspInFreeSpaceIsFreeWithTheWholeTravel) {
   add_block(s, {0.0, 0.0, 0.03}, 0.02, 0);  // 4 cm cube, top at 5 cm
   // The fingers (4.5 cm from g_p down) straddle the 4 cm cube: its points lie between them.
   const Grasp g = top_grasp(*robot, {0.0, 0.0, 0.10});
-  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, CollisionOptions{});
+  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, options());
   EXPECT_TRUE(c.checked);
   EXPECT_TRUE(c.free);
   EXPECT_FALSE(c.own_object);
@@ -70,7 +79,7 @@ TEST(CollisionCheck, FingersBelowTheTableHitTheSupportPlaneWhereTheyReachIt) {
   // Fingertips at 0.02 - 0.045 = -0.025 (margin 0.005: -0.03): the moving box reaches z = 0
   // after 0.07 of the 0.10 travel (lowest corner starts at +0.07, margin included).
   const Grasp g = top_grasp(*robot, {0.0, 0.0, 0.02});
-  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, CollisionOptions{});
+  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, options());
   EXPECT_FALSE(c.free);
   EXPECT_TRUE(c.support_plane);
   EXPECT_NEAR(c.travel, 0.07, 1e-9);
@@ -83,7 +92,7 @@ TEST(CollisionCheck, AnotherObjectUnderAFingerIsNamed) {
   // Object 1's block in finger 1's path (x = +0.0425 .. +0.0525, z 0.055 .. 0.10 at the grasp).
   add_block(s, {0.05, 0.0, 0.07}, 0.005, 1);
   const Grasp g = top_grasp(*robot, {0.0, 0.0, 0.10});
-  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, CollisionOptions{});
+  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, options());
   EXPECT_FALSE(c.free);
   EXPECT_EQ(c.objects, std::vector<int>{1});
   EXPECT_FALSE(c.own_object);
@@ -107,19 +116,18 @@ TEST(CollisionCheck, TheObjectsOwnPointsCountOnlyDeepInThePalmOrAFinger) {
   CollisionScene touch = scene_with_plane();
   add_patch(touch, -0.035, 0.035, 0.122, 0);  // 7 cm wide: fits between the fingers
   add_patch(touch, -0.035, 0.035, 0.118, 0);
-  EXPECT_TRUE(check_grasp(g, 0, robot->hand_volume(), touch, CollisionOptions{}).free);
+  EXPECT_TRUE(check_grasp(g, 0, robot->hand_volume(), touch, options()).free);
   // Wider than Omega: its top under finger 1 (x 0.0425 .. 0.0525), 2 cm below the palm face.
   CollisionScene wide = scene_with_plane();
   add_patch(wide, -0.06, 0.06, 0.10, 0);
-  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), wide, CollisionOptions{});
+  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), wide, options());
   EXPECT_FALSE(c.free);
   EXPECT_TRUE(c.own_object);
   EXPECT_TRUE(c.objects.empty());
   // The same points as another object's: a collision with it, grown boxes.
   CollisionScene other = scene_with_plane();
   add_patch(other, 0.053, 0.056, 0.10, 1);  // 0.5-3.5 mm beside finger 1: inside the margin
-  EXPECT_EQ(check_grasp(g, 0, robot->hand_volume(), other, CollisionOptions{}).objects,
-            std::vector<int>{1});
+  EXPECT_EQ(check_grasp(g, 0, robot->hand_volume(), other, options()).objects, std::vector<int>{1});
 }
 
 TEST(CollisionCheck, FewerPointsThanMinPointsDoNotCount) {
@@ -128,8 +136,7 @@ TEST(CollisionCheck, FewerPointsThanMinPointsDoNotCount) {
   s.points = {{0.052, 0.0, 0.08}, {0.053, 0.0, 0.08}};  // two stray points under finger 1
   s.owner = {-1, -1};
   const Grasp g = top_grasp(*robot, {0.0, 0.0, 0.10});
-  CollisionOptions o;
-  o.min_points = 3;
+  CollisionOptions o = options();
   EXPECT_TRUE(check_grasp(g, 0, robot->hand_volume(), s, o).free);
   o.min_points = 2;
   const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, o);
@@ -142,7 +149,7 @@ TEST(CollisionCheck, ThePreGraspItselfCollidingHasNoTravel) {
   CollisionScene s = scene_with_plane();
   add_block(s, {0.0, 0.0, 0.21}, 0.02, 1);  // object 1 in the pre-grasp's palm (z 0.20 .. 0.26)
   const Grasp g = top_grasp(*robot, {0.0, 0.0, 0.10});
-  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, CollisionOptions{});
+  const GraspCollision c = check_grasp(g, 0, robot->hand_volume(), s, options());
   EXPECT_FALSE(c.free);
   EXPECT_EQ(c.travel, 0.0);
 }

@@ -102,7 +102,7 @@ struct CollisionOptions {
   // kKeep: every grasp stays, marked; kDrop: a colliding grasp is left out of the output.
   enum class Action { kKeep, kDrop };
   Action action = Action::kKeep;
-  double margin = 0.005;  // m, the hand's boxes grown by this on every side
+  double margin = 0.01;  // m, the hand's boxes grown by this (chosen on development scenes)
   int min_points = 3;     // fewer scene points inside the volume do not count (sensor noise)
 };
 
