@@ -38,10 +38,12 @@ demo: deps build
 test: deps build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
 
-# The full benchmarks (docs/eval.md): reruns everything and rewrites docs/results.md.
+# The full benchmarks (docs/eval.md, docs/execution.md): reruns everything and rewrites
+# docs/results.md and docs/results-execution.md.
 EVAL_RUNS ?= 10
 eval: deps build
 	$(BUILD_DIR)/bin/primgrasp eval report --runs $(EVAL_RUNS) --output docs
+	$(BUILD_DIR)/bin/primgrasp eval execution --output docs
 # The benchmarks (tests/bench, docs/performance.md): the callgrind profile of one detection
 # on the mug scene (redone when the binary changes), then every benchmark, single thread, and
 # the report. Takes tens of minutes on 2 cores (README.md); not part of `make test`.

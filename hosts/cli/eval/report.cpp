@@ -348,7 +348,10 @@ int run_eval_report(const EvalArgs& args) {
      << " s -- the machine is shared, so the wall time includes other processes' load\n"
      << "- config: " << (args.config.empty() ? std::string("the defaults") : args.config)
      << "; runs per object pose and yaw: " << o.runs << " (seed = 1 + run * yaws + yaw index)\n"
-     << "- intent: see [results-intent.md](results-intent.md)\n\n";
+     << "- intent: see [results-intent.md](results-intent.md)\n"
+     << "- grasps executed in the physics simulation (approach, close, lift, hold 60 s): see "
+        "[results-execution.md](results-execution.md), written by `primgrasp eval execution` "
+        "in the same `make eval`\n\n";
   const Accuracy a = overall_accuracy(class_table(run.views));
   const GraspRow all = grasp_table(run.views).back();
   int eligible = 0, segmented = 0, checked = 0, correct = 0;
