@@ -245,11 +245,17 @@ struct FirstGrasp {
   }
 };
 
-void multi_object(const RenderedScene& s, int id, const Detection* margins, std::size_t n_margins,
-                  Simulator& sim, Pipeline& p, Row base, std::vector<Row>& rows) {
-  const int k = matched_object(s, id);
-  auto detected_row = [&](const std::string& method, const DetectedObject* o,
-                          const std::vector<int>& order, FirstGrasp& first) {
+// One truth object of a scene: the first grasp of each method, executed.
+struct ObjectRun {
+  const RenderedScene& s;
+  int id;
+  Simulator& sim;
+  Row base;
+  std::vector<Row>& rows;
+  FirstGrasp first{};
+
+  // The first grasp of `order` of detected object `o` (null: not detected).
+  void detected(const std::string& method, const DetectedObject* o, const std::vector<int>& order) {
     Row r = base;
     r.method = method;
     if (o == nullptr) return rows.push_back(missing(r, "not_detected"));
@@ -258,35 +264,49 @@ void multi_object(const RenderedScene& s, int id, const Detection* margins, std:
     r.rank = 0;
     const Grasp& g = o->grasps[static_cast<std::size_t>(order[0])];
     rows.push_back(executed(r, g, first.run(sim, s, *o, order[0], id)));
+  }
+  void naive(const DetectedObject* o, const RobotAdapter& robot) {
+    Row r = base;
+    r.method = "naive";
+    Grasp g;
+    if (o == nullptr || !naive_grasp(s, *o, robot, g))
+      return rows.push_back(missing(r, "not_detected"));
+    rows.push_back(executed(r, g, sim.execute(to_world(g, s.world_from_detection), id)));
+  }
+  // The first ideal grasp the hand reaches without touching anything, else the first.
+  void ideal(const Pipeline& p) {
+    bool fits = false;
+    const std::vector<Grasp> grasps = ordered_ideal(s, id, p, fits);
+    Row r = base;
+    r.method = "ideal";
+    if (grasps.empty()) return rows.push_back(missing(r, "no_grasp"));
+    std::size_t pick = 0;
+    while (pick < grasps.size() && !sim.sweep_free(grasps[pick])) ++pick;
+    if (pick == grasps.size()) pick = 0;
+    r.rank = static_cast<int>(pick);
+    rows.push_back(executed(r, grasps[pick], sim.execute(grasps[pick], id)));
+  }
+};
+
+void multi_object(const RenderedScene& s, int id, const std::vector<Detection>& margins,
+                  Simulator& sim, Pipeline& p, const Row& base, std::vector<Row>& rows) {
+  const int k = matched_object(s, id);
+  const auto at = [k](const Detection& d) {
+    return k < 0 || static_cast<std::size_t>(k) >= d.objects.size()
+               ? nullptr
+               : &d.objects[static_cast<std::size_t>(k)];
   };
-  FirstGrasp first;
-  const DetectedObject* o = k < 0 ? nullptr : &s.detection.objects[static_cast<std::size_t>(k)];
-  detected_row("with_check", o, o ? o->grasp_order : std::vector<int>{}, first);
-  detected_row("without_check", o, o ? order_without_collision(*o) : std::vector<int>{}, first);
-  for (std::size_t m = 0; m < n_margins; ++m) {
-    const DetectedObject* om = k < 0 ? nullptr : &margins[m].objects[static_cast<std::size_t>(k)];
-    std::ostringstream name;
-    name << "margin_" << std::lround(1000 * kDevMargins[m]);
-    detected_row(name.str(), om, om ? om->grasp_order : std::vector<int>{}, first);
+  ObjectRun run{s, id, sim, base, rows};
+  const DetectedObject* o = at(s.detection);
+  run.detected("with_check", o, o ? o->grasp_order : std::vector<int>{});
+  run.detected("without_check", o, o ? order_without_collision(*o) : std::vector<int>{});
+  for (std::size_t m = 0; m < margins.size(); ++m) {  // the same clusters, another margin
+    const DetectedObject* om = at(margins[m]);
+    run.detected("margin_" + std::to_string(std::lround(1000 * kDevMargins[m])), om,
+                 om ? om->grasp_order : std::vector<int>{});
   }
-  Row nv = base;
-  nv.method = "naive";
-  Grasp naive;
-  if (o == nullptr || !naive_grasp(s, *o, *p.robot, naive)) {
-    rows.push_back(missing(nv, "not_detected"));
-  } else {
-    rows.push_back(executed(nv, naive, sim.execute(to_world(naive, s.world_from_detection), id)));
-  }
-  bool fits = false;
-  const std::vector<Grasp> ideal = ordered_ideal(s, id, p, fits);
-  Row id_row = base;
-  id_row.method = "ideal";
-  if (ideal.empty()) return rows.push_back(missing(id_row, "no_grasp"));
-  std::size_t pick = 0;
-  while (pick < ideal.size() && !sim.sweep_free(ideal[pick])) ++pick;
-  if (pick == ideal.size()) pick = 0;
-  id_row.rank = static_cast<int>(pick);
-  rows.push_back(executed(id_row, ideal[pick], sim.execute(ideal[pick], id)));
+  run.naive(o, *p.robot);
+  run.ideal(p);
 }
 
 std::vector<Row> run_multi(unsigned seed, bool dev, Worker& w, const std::vector<Placeable>& pool,
@@ -308,7 +328,7 @@ std::vector<Row> run_multi(unsigned seed, bool dev, Worker& w, const std::vector
     base.gripper = "mico";
     base.object = ms.names[id];
     base.scene = static_cast<int>(seed);
-    multi_object(s, static_cast<int>(id), margins.data(), margins.size(), sim, p, base, rows);
+    multi_object(s, static_cast<int>(id), margins, sim, p, base, rows);
   }
   if (!dev && seed <= 2) {  // pictures of the first object's grasp with the check
     const int k = matched_object(s, 0);
