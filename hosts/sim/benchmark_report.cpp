@@ -289,6 +289,56 @@ std::string targets_markdown(const BenchmarkRun& run, const std::vector<std::str
   return s.str();
 }
 
+// Where the grasps fail, from the rows: per gripper the approach collisions by what they hit;
+// in the scenes, whether the executed first grasp was one the check had marked colliding.
+std::string why_markdown(const BenchmarkRun& run, const std::vector<std::string>& grippers) {
+  std::ostringstream s;
+  s << "## Where the targets are missed, and why\n\n"
+    << "Single objects, detected grasps that failed, by cause and (approach collisions) by what "
+       "the hand hit first:\n\n| gripper | failed | table | the target itself | another "
+       "object | wider than Omega | nothing between the fingers | slipped or dropped |\n"
+       "|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& g : grippers) {
+    int failed = 0, table = 0, target = 0, other = 0, wide = 0, empty = 0, slip = 0;
+    for (const Row& r : run.rows) {
+      if (!single_grasp(r, g, "detected") || r.result.success) continue;
+      ++failed;
+      const std::string& hit = r.result.hit;
+      table += r.cause == "approach_collision" && hit == "table";
+      target += r.cause == "approach_collision" && hit == "target";
+      other += r.cause == "approach_collision" && hit.rfind("object", 0) == 0;
+      wide += r.cause == "wider_than_omega";
+      empty += r.cause == "empty_at_closing";
+      slip += r.cause == "slipped_during_lift" || r.cause == "dropped_during_hold";
+    }
+    s << "| " << g << " | " << failed << " | " << table << " | " << target << " | " << other
+      << " | " << wide << " | " << empty << " | " << slip << " |\n";
+  }
+  int marked = 0, unmarked = 0, table = 0, neighbour = 0, none = 0, total = 0;
+  for (const Row& r : run.rows) {
+    if (r.set != "multi" || r.method != "with_check") continue;
+    ++total;
+    if (r.executed && r.result.success) continue;
+    if (!r.executed) {
+      ++none;
+      continue;
+    }
+    (r.collision_free ? unmarked : marked)++;
+    table += r.result.hit == "table";
+    neighbour += r.result.hit.rfind("object", 0) == 0;
+  }
+  s << "\nMulti-object scenes with the check: of " << total << " objects, " << marked
+    << " failed with a grasp the check had marked colliding -- none of the object's grasps was "
+       "free, so the least bad was taken -- and "
+    << unmarked
+    << " with a grasp it had marked free (occluded parts of neighbours are "
+       "unknown to it, and its hand is the adapter's boxes, the simulation's too, "
+       "but the object moves when touched); "
+    << none << " got no grasp. Approach collisions with the table: " << table
+    << ", with a neighbour: " << neighbour << ".\n\n";
+  return s.str();
+}
+
 std::string execution_markdown(const BenchmarkRun& run, const BenchmarkArgs& a) {
   const std::string src = PRIMGRASP_SIM_SOURCE_DIR;
   const std::string commit = command_output("git -C '" + src + "' rev-parse HEAD");
@@ -312,7 +362,8 @@ std::string execution_markdown(const BenchmarkRun& run, const BenchmarkArgs& a) 
     << "- machine: " << u.machine << "; threads: " << a.threads << "; wall time " << f(run.wall_s)
     << " s (single objects " << f(run.single_s) << " s, scenes " << f(run.multi_s)
     << " s); CPU time (user + system) " << f(cpu_seconds()) << " s\n"
-    << "- " << cpu.size() << " grasps executed, each 63.75 s of simulated time when it holds; CPU "
+    << "- " << cpu.size()
+    << " grasps executed, about 64 s of simulated time each when it holds; CPU "
     << "per grasp: mean " << f(cpu.empty() ? NAN : sum / cpu.size(), 3) << " s, median "
     << f(cpu.empty() ? NAN : cpu[cpu.size() / 2], 3) << " s, max "
     << f(cpu.empty() ? NAN : cpu.back(), 3) << " s\n\n";
@@ -353,7 +404,9 @@ std::string execution_markdown(const BenchmarkRun& run, const BenchmarkArgs& a) 
     << " mm = with_check) was chosen on these scenes; margin_N is the same detector with a "
        "margin of N mm.\n\n"
     << multi_table(run, "multi_dev", dev) << "\n";
-  s << "## Pictures\n\nThe simulated state drawn from the sensor's viewpoint: the target orange, "
+  s << why_markdown(run, a.grippers);
+  s << "## Pictures\n\nThe simulated state, drawn from 60 deg right of the sensor and 25 deg up: "
+       "the target orange, "
        "the hand dark, other objects coloured.\n\n| at the grasp | at the end |\n|---|---|\n";
   for (const Picture& p : run.pictures) {
     const std::string stem = std::filesystem::path(p.file).stem().string();
