@@ -103,7 +103,7 @@ struct CollisionOptions {
   enum class Action { kKeep, kDrop };
   Action action = Action::kKeep;
   double margin = 0.01;  // m, the hand's boxes grown by this (chosen on development scenes)
-  int min_points = 3;     // fewer scene points inside the volume do not count (sensor noise)
+  int min_points = 3;    // fewer scene points inside the volume do not count (sensor noise)
 };
 
 }  // namespace primgrasp
