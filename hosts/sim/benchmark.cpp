@@ -19,7 +19,6 @@
 namespace primgrasp::sim {
 namespace {
 
-const std::vector<double> kYaws{0, 45, -45, 90};          // the Table V protocol (docs/eval.md)
 const std::vector<double> kDevMargins{0.0, 0.005, 0.02};  // m, besides the default
 constexpr unsigned kDevSeed0 = 1001;                      // development scenes' first seed
 constexpr double kGapMin = 0.01, kGapMax = 0.05;          // m between bounding circles
@@ -176,6 +175,16 @@ std::vector<Row> run_single(const SingleJob& j, Worker& w, const BenchmarkArgs& 
   return rows;
 }
 
+// A view's noise seed: 1 + the yaw's place in the Table V protocol (0, 45, -45, 90 deg), so
+// that a run of fewer yaws renders the same views; another yaw 5 + its degrees.
+unsigned yaw_seed(double yaw) {
+  const BenchmarkArgs table_v;
+  for (std::size_t y = 0; y < table_v.yaws.size(); ++y) {
+    if (table_v.yaws[y] == yaw) return static_cast<unsigned>(1 + y);
+  }
+  return static_cast<unsigned>(5 + std::lround(std::fmod(yaw + 360.0, 360.0)));
+}
+
 // ---- multi-object scenes -----------------------------------------------------------------
 
 // A placeable catalogue object: entry, pose and its footprint's bounding radius about its
@@ -239,7 +248,11 @@ struct FirstGrasp {
   GraspResult run(Simulator& sim, const RenderedScene& s, const DetectedObject& o, int index,
                   int target) {
     auto it = cache.find(index);
-    if (it != cache.end()) return it->second;
+    if (it != cache.end()) {  // the same grasp another method took first: not simulated again
+      GraspResult again = it->second;
+      again.cpu_s = NAN;
+      return again;
+    }
     const Grasp w = to_world(o.grasps[static_cast<std::size_t>(index)], s.world_from_detection);
     return cache[index] = sim.execute(w, target);
   }
@@ -443,9 +456,7 @@ BenchmarkRun run_execution_benchmark(const BenchmarkArgs& a) {
         std::find(a.objects.begin(), a.objects.end(), e.name) == a.objects.end())
       continue;
     for (const std::string& pose : e.poses) {
-      for (std::size_t y = 0; y < kYaws.size(); ++y) {
-        single.push_back({&e, pose, kYaws[y], static_cast<unsigned>(1 + y)});
-      }
+      for (double yaw : a.yaws) single.push_back({&e, pose, yaw, yaw_seed(yaw)});
     }
   }
   const auto rows1 = run_jobs(single, a.threads, "single views", run.pictures,

@@ -348,7 +348,7 @@ std::string execution_markdown(const BenchmarkRun& run, const BenchmarkArgs& a) 
   uname(&u);
   std::vector<double> cpu;
   for (const Row& r : run.rows) {
-    if (r.executed) cpu.push_back(r.result.cpu_s);
+    if (r.executed && std::isfinite(r.result.cpu_s)) cpu.push_back(r.result.cpu_s);
   }
   std::sort(cpu.begin(), cpu.end());
   double sum = 0;
@@ -368,8 +368,10 @@ std::string execution_markdown(const BenchmarkRun& run, const BenchmarkArgs& a) 
     << f(cpu.empty() ? NAN : cpu[cpu.size() / 2], 3) << " s, max "
     << f(cpu.empty() ? NAN : cpu.back(), 3) << " s\n\n";
   s << "## Targets\n\n" << targets_markdown(run, a.grippers) << "\n";
-  s << "## Single objects\n\nEvery catalogue object alone, every pose, yaw 0, 45, -45 and 90 "
-       "deg (one noisy view each); the views whose ideal grasps fit the gripper. Every detected "
+  std::ostringstream yaws;
+  for (std::size_t y = 0; y < a.yaws.size(); ++y) yaws << (y ? ", " : "") << a.yaws[y];
+  s << "## Single objects\n\nEvery catalogue object alone, every pose, yaw " << yaws.str()
+    << " deg (one noisy view each); the views whose ideal grasps fit the gripper. Every detected "
        "grasp of the object is executed, in the detector's grasp order; \"first grasp\" counts "
        "each view once (a view without a grasp fails). Ideal: the grasps of the true shape "
        "(docs/eval.md); naive: a top grasp at the cluster's centroid.\n\n"

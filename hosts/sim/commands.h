@@ -24,7 +24,8 @@ struct BenchmarkArgs {
   int scenes = 50;              // evaluation scenes (seeds 1..scenes)
   int dev_scenes = 20;          // development scenes (seeds 1001..)
   int threads = 2;
-  std::vector<std::string> objects;  // single objects: only these (empty: all)
+  std::vector<std::string> objects;          // single objects: only these (empty: all)
+  std::vector<double> yaws{0, 45, -45, 90};  // deg, single objects' yaws (Table V protocol)
   std::vector<std::string> grippers{"mico", "franka_hand", "robotiq_2f85"};
   std::string command_line;
 };

@@ -37,6 +37,9 @@ int main(int argc, char** argv) {
   report->add_option("--dev-scenes", bench.dev_scenes, "development scenes, seeds 1001..")
       ->check(CLI::Range(0, 1000));
   report->add_option("--threads", bench.threads, "worker threads")->check(CLI::Range(1, 64));
+  report->add_option("--yaws", bench.yaws, "single objects' yaws, deg (default: 0,45,-45,90)")
+      ->delimiter(',')
+      ->check(CLI::Range(-360.0, 360.0));
   report->add_option("--objects", bench.objects, "single objects: only these")->delimiter(',');
   report
       ->add_option("--grippers", bench.grippers,
@@ -53,6 +56,7 @@ int main(int argc, char** argv) {
   try {
     if (*execute) return run_execute(ex);
     bench.command_line = "primgrasp eval execution";
+    for (int i = 2; i < argc; ++i) bench.command_line += std::string(" ") + argv[i];
     return run_benchmark(bench);
   } catch (const primgrasp::ConfigError& e) {
     std::cerr << "primgrasp eval: config error: " << e.what() << "\n";
