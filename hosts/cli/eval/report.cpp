@@ -351,7 +351,11 @@ int run_eval_report(const EvalArgs& args) {
      << "- intent: see [results-intent.md](results-intent.md)\n"
      << "- grasps executed in the physics simulation (approach, close, lift, hold 60 s): see "
         "[results-execution.md](results-execution.md), written by `primgrasp eval execution` "
-        "in the same `make eval`\n\n";
+        "in the same `make eval`; its [Targets](results-execution.md#targets) table states the "
+        "execution targets (single objects >= 95 % per gripper, multi-object scenes >= 90 % "
+        "with the collision check, >= 15 points above the naive baseline, every failure with a "
+        "cause) with the measured figures and by how much each is missed, and [why]"
+        "(results-execution.md#where-the-targets-are-missed-and-why) gives the failure causes\n\n";
   const Accuracy a = overall_accuracy(class_table(run.views));
   const GraspRow all = grasp_table(run.views).back();
   int eligible = 0, segmented = 0, checked = 0, correct = 0;
