@@ -6,10 +6,10 @@ min_opening: 0.0
 finger_length: 0.094       # knuckle axis to the end of the finger pad, open
 finger_width: 0.022        # finger pad across the closing direction
 palm_depth: 0.0549         # base link (coupling side) to the knuckle axes
-finger_offset: 0.130       # base link to the pad centre, open: the pose is the base link
+finger_offset: 0.0         # the pose is the pad centre, 0.1303 m past the base link, open
 pre_grasp_distance: 0.10
 finger_thickness: 0.0127   # finger pad box 0.00635 m and the inner finger behind it (assumed as thick)
-finger_base_offset: 0.0549 # the fingers leave the palm at the knuckle axes
+finger_base_offset: -0.0754 # the knuckle axes, 0.0549 m past the base link: 0.0754 m behind the pose
 palm_width: 0.1104         # max_opening + 2 finger_thickness (assumed)
 palm_height: 0.075         # assumed
 closing_force: 235.0       # the largest grip force of the 2F-85, N
