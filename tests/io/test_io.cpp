@@ -306,16 +306,17 @@ TEST(WriteFileAtomic, WritesWholeAndReplaces) {
 
 TEST(WriteFileAtomic, FailureLeavesNothing) {
   TempDir dir;
-  // Missing directory: mkstemp fails.
+  // Missing directory: no temporary file can be made.
   const fs::path missing = dir / "no_such_dir" / "a.json";
-  EXPECT_THROW(primgrasp::write_file_atomic(missing.string(), "x"), InputError);
-  // Target is a directory: rename fails after the temporary was written; it must be removed.
+  EXPECT_THROW(primgrasp::write_file_atomic(missing.string(), "x"), primgrasp::OutputError);
+  // Target is a directory: refused before anything is written.
   fs::create_directories(dir / "target_dir" / "child");
   try {
     primgrasp::write_file_atomic((dir / "target_dir").string(), "x");
-    ADD_FAILURE() << "no InputError";
-  } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("target_dir"), std::string::npos) << e.what();
+    ADD_FAILURE() << "no OutputError";
+  } catch (const primgrasp::OutputError& e) {
+    EXPECT_NE(std::string(e.what()).find("target_dir': is a directory"), std::string::npos)
+        << e.what();
   }
   EXPECT_EQ(dir.count(), 1u) << "only target_dir remains";
 }

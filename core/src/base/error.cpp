@@ -5,6 +5,7 @@ namespace primgrasp {
 
 ConfigError::~ConfigError() = default;
 InputError::~InputError() = default;
+OutputError::~OutputError() = default;
 PluginError::~PluginError() = default;
 
 }  // namespace primgrasp
