@@ -224,8 +224,9 @@ TEST_F(Config, OutOfRange) {
   EXPECT_EQ(
       error_of("selection: {edge_quantile: 1.5}\n"),
       "`selection.edge_quantile`: expected a number >= 0 and <= 1, got 1.5, at deploy.yaml:1");
-  EXPECT_EQ(error_of("selection:\n  queries: -1\n"),
-            "`selection.queries`: expected an integer >= 0, got -1, at deploy.yaml:2");
+  EXPECT_EQ(
+      error_of("selection:\n  queries: -1\n"),
+      "`selection.queries`: expected an integer >= 0 and <= 1000000, got -1, at deploy.yaml:2");
 }
 
 TEST_F(Config, UnknownCoreKey) {

@@ -14,7 +14,7 @@ configure_file(embedded_schemas.cpp.in ${CMAKE_CURRENT_BINARY_DIR}/embedded_sche
 
 primgrasp_add_stage(config
   SOURCES config.cpp yaml_schema.cpp ${CMAKE_CURRENT_BINARY_DIR}/embedded_schemas.cpp
-  DEPS yaml-cpp pg::valijson)
+  DEPS yaml-cpp pg::valijson)  # + pg_stage_io (input_file.h), linked whole into the core
 # GCC 12 reports -Wdangling-pointer inside yaml-cpp 0.7's inlined Node accessors (iterating a
 # map's key/value proxies); the pointer is to the iterator's own node, not a dead temporary.
 set_source_files_properties(yaml_schema.cpp PROPERTIES

@@ -3,12 +3,15 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <limits>
 #include <cstring>
 #include <fstream>
 #include <map>
 #include <optional>
 #include <regex>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #define VALIJSON_USE_EXCEPTIONS 1
@@ -19,6 +22,7 @@
 #include <valijson/validator.hpp>
 
 #include "config/embedded_schemas.h"
+#include "io/input_file.h"
 #include "primgrasp/error.h"
 
 namespace primgrasp::config {
@@ -72,42 +76,111 @@ bool has_line(const YAML::Mark& m) {
   return m.line >= 0;
 }
 
+// Bounds on a YAML document once aliases are expanded, so that an alias bomb (nine levels of
+// nine aliases: a 300-byte file of 4e8 values) or deep nesting fails fast with a message: the
+// values, the bytes of their keys and text, the nesting depth and one scalar's length. The
+// shipped configs and scenes have below 2000 values, 6 levels and 200-character strings.
+constexpr std::size_t kMaxValues = 1000000;
+constexpr std::size_t kMaxBytes = std::size_t{64} << 20;
+constexpr std::size_t kMaxDepth = 64;
+constexpr std::size_t kMaxScalar = 4096;
+// A string checked against a schema `pattern` without a `maxLength` may be at most this long:
+// std::regex matches by recursion, one level per character.
+constexpr std::size_t kMaxPatternInput = 256;
+
+struct Budget {
+  std::size_t values = 0;
+  std::size_t bytes = 0;
+};
+
+bool all_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+// [-+]?[0-9]+
+bool is_int(std::string_view s) {
+  if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.remove_prefix(1);
+  return all_digits(s);
+}
+
+// [-+]?(\.[0-9]+|[0-9]+(\.[0-9]*)?)([eE][-+]?[0-9]+)?
+bool is_float(std::string_view s) {
+  if (!s.empty() && (s[0] == '-' || s[0] == '+')) s.remove_prefix(1);
+  const std::size_t e = s.find_first_of("eE");
+  const std::string_view mantissa = s.substr(0, e);
+  if (e != std::string_view::npos) {
+    std::string_view exp = s.substr(e + 1);
+    if (!exp.empty() && (exp[0] == '-' || exp[0] == '+')) exp.remove_prefix(1);
+    if (!all_digits(exp)) return false;
+  }
+  const std::size_t dot = mantissa.find('.');
+  if (dot == std::string_view::npos) return all_digits(mantissa);
+  const std::string_view whole = mantissa.substr(0, dot), frac = mantissa.substr(dot + 1);
+  if (whole.empty()) return all_digits(frac);
+  return all_digits(whole) && (frac.empty() || all_digits(frac));
+}
+
 // YAML 1.2 core schema resolution of a plain scalar.
 json resolve_plain(const std::string& s) {
-  static const std::regex kInt("[-+]?[0-9]+");
-  static const std::regex kFloat("[-+]?(\\.[0-9]+|[0-9]+(\\.[0-9]*)?)([eE][-+]?[0-9]+)?");
   if (s == "true" || s == "True" || s == "TRUE") return true;
   if (s == "false" || s == "False" || s == "FALSE") return false;
   if (s == "null" || s == "Null" || s == "NULL" || s == "~" || s.empty()) return nullptr;
-  if (std::regex_match(s, kInt)) {
+  if (is_int(s)) {
     errno = 0;
     char* end = nullptr;
     const long long v = std::strtoll(s.c_str(), &end, 10);
     if (errno != ERANGE) return static_cast<std::int64_t>(v);
     return std::strtod(s.c_str(), nullptr);
   }
-  if (std::regex_match(s, kFloat)) return std::strtod(s.c_str(), nullptr);
+  if (is_float(s)) {
+    const double v = std::strtod(s.c_str(), nullptr);
+    if (std::isfinite(v)) return v;
+    return s;  // 1e999: not a finite number, so it stays text (and fails a number's schema)
+  }
   return s;  // .inf/.nan and everything else stay strings: no non-finite numbers get through
 }
 
-json to_json(const YAML::Node& node, Path& path, Marks& marks, const std::string& source,
-             const std::string& prefix) {
-  marks.value[pointer_of(path)] = node.Mark();
+[[noreturn]] void too_large(const std::string& what, const std::string& prefix, const Path& path,
+                            const YAML::Node& node, const std::string& source) {
+  throw ConfigError("`" + display(prefix, path) + "`: " + what + ", at " + location(node, source));
+}
+
+json to_json(const YAML::Node& node, Path& path, Marks& marks, Budget& budget,
+             const std::string& source, const std::string& prefix) {
+  if (path.size() > kMaxDepth) {
+    too_large("nested more than " + std::to_string(kMaxDepth) + " levels deep", prefix, path, node,
+              source);
+  }
+  std::string pointer = pointer_of(path);
+  budget.bytes += pointer.size();
+  if (++budget.values > kMaxValues || budget.bytes > kMaxBytes) {
+    too_large("the document expands to more than " + std::to_string(kMaxValues) + " values or " +
+                  std::to_string(kMaxBytes) + " bytes (aliases repeated within aliases?)",
+              prefix, {}, node, source);
+  }
+  marks.value[std::move(pointer)] = node.Mark();
   switch (node.Type()) {
     case YAML::NodeType::Undefined:
     case YAML::NodeType::Null:
       return nullptr;
     case YAML::NodeType::Scalar: {
+      const std::string& text = node.Scalar();
+      budget.bytes += text.size();
+      if (text.size() > kMaxScalar) {
+        too_large("a value of " + std::to_string(text.size()) + " characters, more than the " +
+                      std::to_string(kMaxScalar) + " allowed",
+                  prefix, path, node, source);
+      }
       const std::string& tag = node.Tag();
-      if (tag == "!" || tag == "tag:yaml.org,2002:str") return node.Scalar();  // quoted / !!str
-      return resolve_plain(node.Scalar());
+      if (tag == "!" || tag == "tag:yaml.org,2002:str") return text;  // quoted / !!str
+      return resolve_plain(text);
     }
     case YAML::NodeType::Sequence: {
       json out = json::array();
       std::size_t i = 0;
       for (const YAML::Node& item : node) {
         path.push_back({std::to_string(i++), true});
-        out.push_back(to_json(item, path, marks, source, prefix));
+        out.push_back(to_json(item, path, marks, budget, source, prefix));
         path.pop_back();
       }
       return out;
@@ -121,13 +194,18 @@ json to_json(const YAML::Node& node, Path& path, Marks& marks, const std::string
                             (k.IsMap() ? "mapping" : "list") + ", at " + location(k, source));
         }
         const std::string key = k.Scalar();
+        if (key.size() > kMaxPatternInput) {
+          too_large("a key of " + std::to_string(key.size()) + " characters, more than the " +
+                        std::to_string(kMaxPatternInput) + " allowed",
+                    prefix, path, k, source);
+        }
         path.push_back({key, false});
         if (out.contains(key)) {
           throw ConfigError("`" + display(prefix, path) + "`: duplicate key, at " +
                             location(k, source));
         }
         marks.key[pointer_of(path)] = k.Mark();
-        out[key] = to_json(it->second, path, marks, source, prefix);
+        out[key] = to_json(it->second, path, marks, budget, source, prefix);
         path.pop_back();
       }
       return out;
@@ -141,11 +219,21 @@ json to_json(const YAML::Node& node, Path& path, Marks& marks, const std::string
 const json& resolve_ref(const json& schema, const json& root) {
   const json* s = &schema;
   for (int guard = 0; guard < 16 && s->is_object() && s->contains("$ref"); ++guard) {
-    const std::string ref = (*s)["$ref"].get<std::string>();
+    const json& r = (*s)["$ref"];
+    if (!r.is_string()) break;
+    const std::string& ref = r.get_ref<const std::string&>();
     if (ref.empty() || ref[0] != '#') break;  // only local references
-    const json::json_pointer ptr(ref.substr(1));
-    if (!root.contains(ptr)) break;
-    s = &root.at(ptr);
+    if (ref.size() == 1) {
+      s = &root;
+      continue;
+    }
+    try {
+      const json::json_pointer ptr(ref.substr(1));
+      if (!root.contains(ptr)) break;
+      s = &root.at(ptr);
+    } catch (const json::exception&) {
+      break;  // not a JSON pointer: valijson reports the schema
+    }
   }
   return *s;
 }
@@ -315,6 +403,11 @@ std::optional<Problem> explain(const json& v, const json& s, const json& root) {
     if (s.contains("minLength") && str.size() < s["minLength"].get<std::size_t>()) {
       return Problem{"expected a non-empty string, got " + found_phrase(v), {}};
     }
+    if (s.contains("maxLength") && str.size() > s["maxLength"].get<std::size_t>()) {
+      return Problem{"expected a string of at most " + s["maxLength"].dump() +
+                         " characters, got one of " + std::to_string(str.size()),
+                     {}};
+    }
     if (s.contains("pattern") &&
         !std::regex_search(str, std::regex(s["pattern"].get<std::string>()))) {
       return Problem{"expected a name matching " + s["pattern"].get<std::string>() + ", got " +
@@ -427,6 +520,52 @@ std::string line_of(const Path& path, bool key, const Marks* marks, const std::s
   }
 }
 
+// The most characters a string may have before valijson sees it: its schema's maxLength, and
+// kMaxPatternInput where a pattern applies to it.
+std::size_t string_limit(const json& s, const json& root) {
+  std::size_t limit = std::numeric_limits<std::size_t>::max();
+  if (!s.is_object()) return limit;
+  if (s.contains("maxLength") && s["maxLength"].is_number_unsigned()) {
+    limit = s["maxLength"].get<std::size_t>();
+  }
+  bool pattern = s.contains("pattern");
+  for (const char* k : {"anyOf", "oneOf", "allOf"}) {
+    if (!s.contains(k) || !s[k].is_array()) continue;
+    for (const json& branch : s[k]) {
+      const json& b = resolve_ref(branch, root);
+      pattern = pattern || (b.is_object() && b.contains("pattern"));
+    }
+  }
+  return pattern ? std::min(limit, kMaxPatternInput) : limit;
+}
+
+// String lengths first, so that no long string reaches std::regex (valijson's `pattern`).
+void check_lengths(const json& v, const json& schema, const json& root, Path& path,
+                   const std::string& source, const std::string& prefix, const Marks* marks) {
+  const json& s = resolve_ref(schema, root);
+  if (v.is_string()) {
+    const std::size_t n = v.get_ref<const std::string&>().size();
+    const std::size_t limit = string_limit(s, root);
+    if (n > limit) {
+      throw ConfigError("`" + display(prefix, path) + "`: expected a string of at most " +
+                        std::to_string(limit) + " characters, got one of " + std::to_string(n) +
+                        ", at " + line_of(path, false, marks, source));
+    }
+  } else if (v.is_array()) {
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      path.push_back({std::to_string(i), true});
+      check_lengths(v[i], child_schema(s, path.back(), root), root, path, source, prefix, marks);
+      path.pop_back();
+    }
+  } else if (v.is_object()) {
+    for (auto it = v.begin(); it != v.end(); ++it) {
+      path.push_back({it.key(), false});
+      check_lengths(*it, child_schema(s, path.back(), root), root, path, source, prefix, marks);
+      path.pop_back();
+    }
+  }
+}
+
 json validate(json value, const json& schema, const std::string& source, const std::string& prefix,
               const Marks* marks) {
   valijson::Schema parsed;
@@ -438,6 +577,8 @@ json validate(json value, const json& schema, const std::string& source, const s
     throw ConfigError("`" + display(prefix, {}) + "`: its schema is not a valid JSON Schema (" +
                       e.what() + "), for " + source);
   }
+  Path checked;
+  check_lengths(value, schema, schema, checked, source, prefix, marks);
   valijson::Validator validator(valijson::Validator::kStrongTypes);
   valijson::ValidationResults results;
   valijson::adapters::NlohmannJsonAdapter target(value);
@@ -504,7 +645,8 @@ nlohmann::json validate_yaml(const YAML::Node& node, const nlohmann::json& schem
                              const std::string& source, const std::string& key_prefix) {
   Marks marks;
   Path path;
-  json value = to_json(node, path, marks, source, key_prefix);
+  Budget budget;
+  json value = to_json(node, path, marks, budget, source, key_prefix);
   return validate(std::move(value), schema, source, key_prefix, &marks);
 }
 
@@ -514,8 +656,9 @@ nlohmann::json validate_json(const nlohmann::json& value, const nlohmann::json& 
 }
 
 YAML::Node parse_yaml_string(const std::string& text, const std::string& source) {
+  std::vector<YAML::Node> documents;
   try {
-    return YAML::Load(text);
+    documents = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
     std::string where = source;
     if (e.mark.line >= 0) {
@@ -523,17 +666,21 @@ YAML::Node parse_yaml_string(const std::string& text, const std::string& source)
     }
     throw ConfigError("YAML syntax error at " + where + ": " + e.msg);
   }
+  // A second document would otherwise be dropped without a word.
+  if (documents.size() > 1) {
+    throw ConfigError("`(top level)`: expected one YAML document, got " +
+                      std::to_string(documents.size()) + " (the second at " +
+                      location(documents[1], source) + "); remove the `---` line");
+  }
+  return documents.empty() ? YAML::Node() : documents[0];
 }
 
 YAML::Node parse_yaml_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
-    throw ConfigError("cannot read `" + path + "`: " + std::strerror(errno));
+  std::string text, reason;
+  if (!io::read_regular_file(path, io::kMaxYamlBytes, &text, &reason)) {
+    throw ConfigError("cannot read `" + path + "`: " + reason);
   }
-  std::ostringstream text;
-  text << in.rdbuf();
-  if (in.bad()) throw ConfigError("cannot read `" + path + "`: read error");
-  return parse_yaml_string(text.str(), path);
+  return parse_yaml_string(text, path);
 }
 
 std::string load_schema_file(const std::string& name) {
