@@ -1,9 +1,13 @@
 // Reading a detection JSON back (schemas/detection.schema.json), for hosts that work on a saved
 // detection (e.g. `primgrasp intent`). Errors name the file and the key path.
+#include "output/read_detection.h"
+
 #include <cmath>
-#include <fstream>
 #include <sstream>
 
+#include <Eigen/Dense>
+
+#include "io/input_file.h"
 #include "primgrasp/error.h"
 #include "primgrasp/output.h"
 #include "primgrasp/provenance.h"
@@ -19,7 +23,7 @@ class Reader {
 
   [[noreturn]] void fail(const std::string& key, const std::string& expected,
                          const json* got) const {
-    std::string g = got == nullptr ? "nothing" : got->dump();
+    std::string g = got == nullptr ? "nothing" : describe(*got);
     if (g.size() > 60) g = g.substr(0, 57) + "...";
     throw InputError("detection '" + source_ + "': `" + key + "`: expected " + expected + ", got " +
                      g);
@@ -79,6 +83,30 @@ class Reader {
     return out;
   }
 
+  // A value for a message: scalars as written, containers by their size (not dumped whole).
+  static std::string describe(const json& v) {
+    if (v.is_array()) return "an array of " + std::to_string(v.size()) + " items";
+    if (v.is_object()) return "an object of " + std::to_string(v.size()) + " keys";
+    return v.dump();
+  }
+
+  // What detect writes: R orthonormal with det +1 and the last row 0 0 0 1, within 1e-3 (as the
+  // config's camera_to_base: entries typed with 4 decimals pass, scaling or shear does not).
+  Eigen::Matrix4d rigid(const json& v, const std::string& key) const {
+    const Eigen::Matrix4d m = matrix4(v, key);
+    const Eigen::Matrix3d r = m.topLeftCorner<3, 3>();
+    const double off = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+    const double last = (m.row(3) - Eigen::RowVector4d(0, 0, 0, 1)).cwiseAbs().maxCoeff();
+    if (!(off <= 1e-3) || !(last <= 1e-3) || !(r.determinant() > 0.0)) {
+      std::ostringstream got;
+      got << "|R^T R - I| = " << off << ", det " << r.determinant() << ", last row off by " << last;
+      throw InputError("detection '" + source_ + "': `" + key +
+                       "`: expected a rigid transform (orthonormal rotation, det +1, last row " +
+                       "0 0 0 1), got " + got.str());
+    }
+    return m;
+  }
+
   static std::string join(const std::string& path, const std::string& key) {
     return path.empty() ? key : path + "." + key;
   }
@@ -100,11 +128,11 @@ class Reader {
     out.g_p = vec3(at(g, p, "g_p"), join(p, "g_p"));
     out.g1 = vec3(at(g, p, "g1"), join(p, "g1"));
     out.g2 = vec3(at(g, p, "g2"), join(p, "g2"));
-    out.pose = matrix4(at(g, p, "pose"), join(p, "pose"));
+    out.pose = rigid(at(g, p, "pose"), join(p, "pose"));
     out.g_p_offset =
         g.contains("g_p_offset") ? vec3(g["g_p_offset"], join(p, "g_p_offset")) : out.g_p;
     out.pre_grasp =
-        g.contains("pre_grasp") ? matrix4(g["pre_grasp"], join(p, "pre_grasp")) : out.pose;
+        g.contains("pre_grasp") ? rigid(g["pre_grasp"], join(p, "pre_grasp")) : out.pose;
     if (g.contains("object_width")) {
       out.object_width = number(g["object_width"], join(p, "object_width"), true);
     }
@@ -150,7 +178,7 @@ class Reader {
         static_cast<std::uint32_t>(integer(at(input, "input", "height"), "input.height"));
     const json& frame = at(d, "", "frame");
     out.frame_source = string(at(frame, "frame", "source"), "frame.source");
-    out.camera_to_base = matrix4(at(frame, "frame", "camera_to_base"), "frame.camera_to_base");
+    out.camera_to_base = rigid(at(frame, "frame", "camera_to_base"), "frame.camera_to_base");
     const json& plane = at(d, "", "support_plane");
     if (!plane.is_null()) {
       out.support_plane.found = true;
@@ -256,18 +284,53 @@ Detection detection_from_json(const json& document, const std::string& source) {
   return Reader(source).detection(document);
 }
 
-Detection read_detection(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError("cannot read detection '" + path + "'");
-  std::ostringstream text;
-  text << in.rdbuf();
+std::size_t json_depth(std::string_view text, std::size_t limit) {
+  std::size_t depth = 0, deepest = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : text) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      deepest = std::max(deepest, ++depth);
+      if (deepest > limit) return deepest;
+    } else if ((c == ']' || c == '}') && depth > 0) {
+      --depth;
+    }
+  }
+  return deepest;
+}
+
+Detection detection_from_text(std::string_view text, const std::string& source) {
+  // detect writes 6 levels; nlohmann's parser does not recurse, but dump() and a deep value's
+  // destruction would, so a deeper document is refused before it is parsed.
+  constexpr std::size_t kMaxDepth = 32;
+  if (json_depth(text, kMaxDepth) > kMaxDepth) {
+    throw InputError("cannot parse detection '" + source + "': nested more than " +
+                     std::to_string(kMaxDepth) + " levels deep");
+  }
   json document;
   try {
-    document = json::parse(text.str());  // the exception gives the syntax error's position
+    document = json::parse(text.begin(), text.end());  // the exception gives the position
   } catch (const json::exception& e) {
-    throw InputError("cannot parse detection '" + path + "': " + e.what());
+    throw InputError("cannot parse detection '" + source + "': " + e.what());
   }
-  return detection_from_json(document, path);
+  return detection_from_json(document, source);
+}
+
+Detection read_detection(const std::string& path) {
+  std::string text, reason;
+  if (!io::read_regular_file(path, io::kMaxJsonBytes, &text, &reason)) {
+    throw InputError("cannot read detection '" + path + "': " + reason);
+  }
+  return detection_from_text(text, path);
 }
 
 }  // namespace primgrasp

@@ -1,0 +1,20 @@
+// Internal: the detection reader on text, for read_detection() and the fuzz target.
+#pragma once
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "primgrasp/types.h"
+
+namespace primgrasp {
+
+// The deepest nesting of arrays and objects in JSON text (strings skipped), counted up to
+// `limit` + 1 at most (it stops there).
+std::size_t json_depth(std::string_view text, std::size_t limit);
+
+// Parses and reads a detection; InputError naming `source` for text that is not JSON, nested
+// more than 32 levels, or not a detection (detection_from_json).
+Detection detection_from_text(std::string_view text, const std::string& source);
+
+}  // namespace primgrasp
