@@ -3,11 +3,11 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <fstream>
 #include <string>
 
 #include <Eigen/Geometry>
 
+#include "io/input_file.h"
 #include "primgrasp/error.h"
 #include "synth/mesh.h"
 
@@ -28,54 +28,76 @@ long corner_index(const char* token, std::size_t vertex_count) {
 
 }  // namespace
 
+namespace {
+
+// `v x y z`: three finite numbers.
+void read_vertex(const std::string& line, const std::string& where, TriangleMesh& mesh) {
+  const char* s = line.c_str() + 2;
+  Eigen::Vector3d v;
+  for (int i = 0; i < 3; ++i) {
+    char* stop = nullptr;
+    v[i] = std::strtod(s, &stop);
+    if (stop == s || !std::isfinite(v[i])) {
+      throw InputError(where + "expected three numbers after `v`, got `" + line + "`");
+    }
+    s = stop;
+  }
+  mesh.vertices.push_back(v);
+}
+
+// `f a b c ...`: a polygon of vertex indices, split into a fan around its first corner.
+void read_face(const std::string& line, const std::string& where, std::vector<long>& corners,
+               TriangleMesh& mesh) {
+  corners.clear();
+  std::size_t pos = 1;
+  while (true) {
+    pos = line.find_first_not_of(" \t\r", pos);
+    if (pos == std::string::npos) break;
+    const std::size_t stop = line.find_first_of(" \t\r", pos);
+    const std::string token = line.substr(pos, stop - pos);
+    const long i = corner_index(token.c_str(), mesh.vertices.size());
+    if (i < 0 || i >= static_cast<long>(mesh.vertices.size())) {
+      throw InputError(where + "face corner `" + token + "` is not a vertex index in 1.." +
+                       std::to_string(mesh.vertices.size()));
+    }
+    corners.push_back(i);
+    if (stop == std::string::npos) break;
+    pos = stop;
+  }
+  if (corners.size() < 3) throw InputError(where + "a face needs at least 3 corners");
+  for (std::size_t k = 1; k + 1 < corners.size(); ++k) {
+    mesh.faces.emplace_back(static_cast<int>(corners[0]), static_cast<int>(corners[k]),
+                            static_cast<int>(corners[k + 1]));
+  }
+}
+
+}  // namespace
+
 TriangleMesh read_obj(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot open " + path + ": " + std::strerror(errno));
+  // A regular file of bounded size only: a FIFO would block, /dev/zero never ends.
+  std::string text, reason;
+  if (!io::read_regular_file(path, io::kMaxMeshBytes, &text, &reason)) {
+    throw InputError("cannot open " + path + ": " + reason);
+  }
   TriangleMesh mesh;
   std::string line;
-  std::size_t line_no = 0;
+  std::size_t line_no = 0, pos = 0;
   std::vector<long> corners;
-  while (std::getline(in, line)) {
+  while (pos < text.size()) {
+    std::size_t stop = text.find('\n', pos);
+    if (stop == std::string::npos) stop = text.size();
+    line.assign(text, pos, stop - pos);
+    pos = stop + 1;
     ++line_no;
-    const auto where = [&] { return path + ":" + std::to_string(line_no) + ": "; };
     if (line.size() < 2 || (line[1] != ' ' && line[1] != '\t')) continue;
+    if (line[0] != 'v' && line[0] != 'f') continue;
+    const std::string where = path + ":" + std::to_string(line_no) + ": ";
     if (line[0] == 'v') {
-      const char* s = line.c_str() + 2;
-      Eigen::Vector3d v;
-      for (int i = 0; i < 3; ++i) {
-        char* end = nullptr;
-        v[i] = std::strtod(s, &end);
-        if (end == s || !std::isfinite(v[i])) {
-          throw InputError(where() + "expected three numbers after `v`, got `" + line + "`");
-        }
-        s = end;
-      }
-      mesh.vertices.push_back(v);
-    } else if (line[0] == 'f') {
-      corners.clear();
-      std::size_t pos = 1;
-      while (true) {
-        pos = line.find_first_not_of(" \t\r", pos);
-        if (pos == std::string::npos) break;
-        const std::size_t stop = line.find_first_of(" \t\r", pos);
-        const std::string token = line.substr(pos, stop - pos);
-        const long i = corner_index(token.c_str(), mesh.vertices.size());
-        if (i < 0 || i >= static_cast<long>(mesh.vertices.size())) {
-          throw InputError(where() + "face corner `" + token + "` is not a vertex index in 1.." +
-                           std::to_string(mesh.vertices.size()));
-        }
-        corners.push_back(i);
-        if (stop == std::string::npos) break;
-        pos = stop;
-      }
-      if (corners.size() < 3) throw InputError(where() + "a face needs at least 3 corners");
-      for (std::size_t k = 1; k + 1 < corners.size(); ++k) {  // fan around the first corner
-        mesh.faces.emplace_back(static_cast<int>(corners[0]), static_cast<int>(corners[k]),
-                                static_cast<int>(corners[k + 1]));
-      }
+      read_vertex(line, where, mesh);
+    } else {
+      read_face(line, where, corners, mesh);
     }
   }
-  if (in.bad()) throw InputError("cannot read " + path + ": " + std::strerror(errno));
   if (mesh.faces.empty()) throw InputError(path + ": no faces (`f` lines) in the file");
   return mesh;
 }
