@@ -1,7 +1,13 @@
+# stdout written with its errors seen (standard_output.h), for every command.
+add_library(pg_cli_output STATIC standard_output.cpp)
+target_include_directories(pg_cli_output PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(pg_cli_output PUBLIC primgrasp_core)
+
 add_subdirectory(intent)  # `primgrasp intent` (pg_cli_intent)
 add_subdirectory(eval)    # `primgrasp eval` (pg_eval)
 add_executable(primgrasp main.cpp commands.cpp eval/eval_command.cpp)
-target_link_libraries(primgrasp PRIVATE primgrasp_core CLI11::CLI11 pg_cli_intent pg_eval)
+target_link_libraries(primgrasp PRIVATE primgrasp_core CLI11::CLI11 pg_cli_intent pg_eval
+  pg_cli_output)
 install(TARGETS primgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # The built-in demo scene, for `primgrasp synth PREFIX/share/primgrasp/demo/scene.yaml`.
 install(FILES demo/scene.yaml DESTINATION ${CMAKE_INSTALL_DATADIR}/primgrasp/demo)

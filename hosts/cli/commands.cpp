@@ -15,8 +15,10 @@
 #include "primgrasp/error.h"
 #include "primgrasp/io.h"
 #include "primgrasp/output.h"
+#include "primgrasp/provenance.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/synth.h"
+#include "standard_output.h"
 
 namespace primgrasp::cli {
 namespace {
@@ -52,16 +54,20 @@ int run_detect(const DetectArgs& args) {
   PluginRegistry registry;
   const DeploymentConfig config = config_or_default(args.config, registry);
   const Detector detector(config, registry);
+  // Opened (and checked) before the work, so that a bad --output fails fast.
+  std::unique_ptr<OutputFile> out;
+  if (!args.output.empty()) out = std::make_unique<OutputFile>(args.output);
   const PointCloud cloud = load_cloud(args.input);
   const Detection detection = detector.detect(cloud, args.input);
   DetectionJsonOptions options;
   options.indices = args.indices;
   options.embed_config = args.embed_config;
   const std::string text = detection_to_json(detection, options).dump(2) + "\n";
-  if (args.output.empty()) {
-    std::cout << text << std::flush;
+  if (out) {
+    out->write(text);
+    out->commit();
   } else {
-    write_file_atomic(args.output, text);
+    write_stdout(text);
   }
   return kExitOk;
 }
@@ -70,24 +76,31 @@ int run_plugins(const PluginsArgs& args) {
   PluginRegistry registry;
   if (!args.config.empty()) (void)load_config(args.config, registry);
   const PluginRegistry::Listing listing = registry.list();
-  std::cout << "search path:\n";
-  for (const std::string& dir : registry.search_path()) std::cout << "  " << dir << "\n";
-  std::cout << std::left << std::setw(15) << "KIND" << std::setw(22) << "NAME" << std::setw(10)
-            << "VERSION" << std::setw(5) << "ABI"
-            << "FILE\n";
+  std::ostringstream out;
+  out << "search path:\n";
+  for (const std::string& dir : registry.search_path()) out << "  " << dir << "\n";
+  out << std::left << std::setw(15) << "KIND" << std::setw(22) << "NAME" << std::setw(10)
+      << "VERSION" << std::setw(5) << "ABI"
+      << "FILE\n";
   for (const PluginInfo& p : listing.found) {
-    std::cout << std::setw(15) << to_string(p.kind) << std::setw(22) << p.name << std::setw(10)
-              << p.version << std::setw(5) << p.abi_version << p.file << "\n";
+    out << std::setw(15) << to_string(p.kind) << std::setw(22) << p.name << std::setw(10)
+        << p.version << std::setw(5) << p.abi_version << p.file << "\n";
   }
-  for (const std::string& problem : listing.problems) std::cout << "refused: " << problem << "\n";
+  for (const std::string& problem : listing.problems) out << "refused: " << problem << "\n";
+  write_stdout(out.str());
   return kExitOk;
 }
 
 int run_synth(const SynthArgs& args) {
-  const SynthResult result = render_scene_file(args.scene);
   const std::string truth = args.truth.empty() ? truth_path_for(args.output) : args.truth;
-  save_pcd(args.output, result.cloud);
-  write_file_atomic(truth, result.ground_truth.dump(2) + "\n");
+  if (truth == args.output) {
+    std::cerr << "primgrasp: synth: --truth must name another file than --output\n";
+    return kExitUsage;
+  }
+  const SynthResult result = render_scene_file(args.scene);
+  // The cloud and its ground truth are one output: both are written, or neither.
+  write_files_atomic(
+      {{args.output, encode_pcd(result.cloud)}, {truth, result.ground_truth.dump(2) + "\n"}});
   std::size_t valid = 0;
   for (const auto& p : result.cloud.points) valid += p.allFinite() ? 1 : 0;
   if (g_quiet) return kExitOk;
@@ -99,67 +112,55 @@ int run_synth(const SynthArgs& args) {
 int run_config_check(const std::string& file) {
   PluginRegistry registry;
   const DeploymentConfig config = load_config(file, registry);
-  std::cout << file << ": ok (" << config.primitives.size() << " primitives, robot ";
+  // Every check `detect` runs before it reads a cloud: the plugins' factories (their own
+  // rules on their keys) and the bands of Table I. Nothing is detected.
+  const Detector detector(config, registry);
+  std::ostringstream out;
+  out << file << ": ok (" << config.primitives.size() << " primitives, robot ";
   if (config.gripper_file.empty()) {
-    std::cout << config.robot;
+    out << config.robot;
   } else {  // `robot: franka_hand` names a gripper file run by an adapter plugin
-    std::cout << std::filesystem::path(config.gripper_file).stem().string() << " (gripper file "
-              << config.gripper_file << ", adapter " << config.robot << ")";
+    out << std::filesystem::path(config.gripper_file).stem().string() << " (gripper file "
+        << config.gripper_file << ", adapter " << config.robot << ")";
   }
-  std::cout << ")\n";
+  out << ")\n";
+  write_stdout(out.str());
   return kExitOk;
 }
 
 int run_config_default() {
   PluginRegistry registry;
-  std::cout << default_config_yaml(registry);
+  write_stdout(default_config_yaml(registry));
   return kExitOk;
 }
 
 int run_summary(const std::string& detection_file) {
-  std::ifstream in(detection_file);
-  if (!in) throw InputError("cannot read detection '" + detection_file + "'");
-  nlohmann::json d;
-  try {
-    d = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError("cannot parse detection '" + detection_file + "': " + e.what());
+  const Detection d = read_detection(detection_file);
+  std::ostringstream out;
+  if (d.provenance && !d.provenance->robot.adapter.empty()) {  // schema 1.1; 1.0 has none
+    const Provenance& p = *d.provenance;
+    const auto known = [](const std::string& v) { return v.empty() ? std::string("?") : v; };
+    out << "primgrasp " << known(p.version) << ", robot " << known(p.robot.name) << " (adapter "
+        << known(p.robot.adapter) << " " << known(p.robot.adapter_version) << ", Omega "
+        << fmt(p.robot.max_opening) << " m), config " << known(p.config_digest) << "\n";
   }
-  const auto& objects = d.at("objects");
-  if (d.contains("robot") && d["robot"].is_object() && d.contains("generator") &&
-      d.contains("config")) {  // schema 1.1; 1.0 has no provenance
-    const auto& r = d["robot"];
-    std::cout << "primgrasp " << d["generator"].value("version", std::string("?")) << ", robot "
-              << r.value("name", std::string("?")) << " (adapter "
-              << r.value("adapter", std::string("?")) << " "
-              << r.value("adapter_version", std::string("?")) << ", Omega "
-              << fmt(r["max_opening"].is_number() ? r["max_opening"].get<double>() : NAN)
-              << " m), config " << d["config"].value("digest", std::string("?")) << "\n";
-  }
-  std::cout << "input " << d["input"]["path"].get<std::string>() << ": " << d["input"]["points"]
-            << " points, frame from " << d["frame"]["source"].get<std::string>()
-            << ", support plane " << (d["support_plane"].is_null() ? "none" : "found") << ", "
-            << objects.size() << " objects, " << fmt(d["timing_ms"]["total"].get<double>(), 1)
-            << " ms\n";
-  for (const auto& o : objects) {
-    const auto& c = o["centroid"];
-    std::cout << "  object " << o["id"] << ": " << o["num_points"] << " points at ("
-              << fmt(c[0].is_null() ? NAN : c[0].get<double>()) << ", "
-              << fmt(c[1].is_null() ? NAN : c[1].get<double>()) << ", "
-              << fmt(c[2].is_null() ? NAN : c[2].get<double>()) << ") m, delta "
-              << fmt(o["delta"].is_null() ? NAN : o["delta"].get<double>()) << ": ";
-    if (o["primitive"].is_null()) {
-      std::cout << "no primitive (" << o.value("no_primitive_reason", std::string("?")) << ")\n";
+  out << "input " << d.input.path << ": " << d.input.points << " points, frame from "
+      << d.frame_source << ", support plane " << (d.support_plane.found ? "found" : "none") << ", "
+      << d.objects.size() << " objects, " << fmt(d.total_ms, 1) << " ms\n";
+  for (const DetectedObject& o : d.objects) {
+    out << "  object " << o.id << ": " << o.num_points << " points at (" << fmt(o.centroid.x())
+        << ", " << fmt(o.centroid.y()) << ", " << fmt(o.centroid.z()) << ") m, delta "
+        << fmt(o.delta) << ": ";
+    if (!o.primitive) {
+      out << "no primitive (" << o.no_primitive_reason << ")\n";
       continue;
     }
-    std::cout << o["primitive"]["type"].get<std::string>() << ", grasps:";
-    if (o["grasps"].empty()) std::cout << " none";
-    for (const auto& g : o["grasps"]) {
-      std::cout << " " << g["label"].get<std::string>()
-                << (g.value("fits_gripper", true) ? "" : "(too wide)");
-    }
-    std::cout << "\n";
+    out << o.primitive->type << ", grasps:";
+    if (o.grasps.empty()) out << " none";
+    for (const Grasp& g : o.grasps) out << " " << g.label << (g.fits_gripper ? "" : "(too wide)");
+    out << "\n";
   }
+  write_stdout(out.str());
   return kExitOk;
 }
 

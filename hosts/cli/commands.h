@@ -8,6 +8,7 @@ namespace primgrasp::cli {
 
 inline constexpr int kExitOk = 0;
 inline constexpr int kExitOther = 1;
+inline constexpr int kExitOutput = 1;  // an output that cannot be written (its own message)
 inline constexpr int kExitUsage = 2;   // bad arguments or config
 inline constexpr int kExitInput = 3;   // unreadable or invalid input
 inline constexpr int kExitPlugin = 4;  // a plugin cannot be found or loaded

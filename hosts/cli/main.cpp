@@ -1,7 +1,7 @@
 // primgrasp -- the command-line host.
 //
-// Exit codes (docs/cli.md): 0 success, 1 anything else, 2 usage or config error,
-// 3 unreadable or invalid input, 4 plugin error.
+// Exit codes (docs/cli.md): 0 success, 1 an output that cannot be written or anything else,
+// 2 usage or config error, 3 unreadable or invalid input, 4 plugin error.
 #include <iostream>
 #include <string>
 
@@ -128,6 +128,9 @@ int main(int argc, char** argv) {
   } catch (const primgrasp::PluginError& e) {
     std::cerr << "primgrasp: plugin error: " << e.what() << "\n";
     return kExitPlugin;
+  } catch (const primgrasp::OutputError& e) {
+    std::cerr << "primgrasp: output error: " << e.what() << "\n";
+    return kExitOutput;
   } catch (const std::exception& e) {
     std::cerr << "primgrasp: error: " << e.what() << "\n";
     return kExitOther;
