@@ -78,12 +78,16 @@ bool IntentTracker::update(const EndEffectorSample& sample, std::string* why) {
   if (!std::isfinite(sample.t)) return reject("time is not finite");
   if (!sample.position.allFinite()) return reject("position is not finite");
   if (!sample.orientation.coeffs().allFinite()) return reject("orientation is not finite");
-  const double qn = sample.orientation.norm();
-  if (!(qn > 1e-9)) return reject("orientation quaternion has zero length");
+  // Normalised through its largest component, so that a quaternion of 1e200 does not overflow
+  // (its norm would be inf, and the unit quaternion zeros).
+  const double largest = sample.orientation.coeffs().cwiseAbs().maxCoeff();
+  if (!(largest > 0.0)) return reject("orientation quaternion has zero length");
+  const Eigen::Vector4d scaled = sample.orientation.coeffs() / largest;
+  if (!(largest * scaled.norm() > 1e-9)) return reject("orientation quaternion has zero length");
   if (accepted_ > 0 && sample.t < previous_.t) return reject("time goes backwards");
 
   EndEffectorSample s = sample;
-  s.orientation.coeffs() /= qn;
+  s.orientation.coeffs() = scaled / scaled.norm();
   const std::size_t n = candidates_.size();
   scorer_->update(s, accepted_ > 0 ? &previous_ : nullptr, candidates_.data(), n, state_.data(),
                   confidences_.data());

@@ -2,4 +2,4 @@
 add_library(pg_cli_intent STATIC intent_cli.cpp intent_command.cpp simulate_command.cpp
   simulation.cpp trajectory.cpp)
 target_include_directories(pg_cli_intent PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(pg_cli_intent PUBLIC primgrasp_core PRIVATE CLI11::CLI11)
+target_link_libraries(pg_cli_intent PUBLIC primgrasp_core pg_cli_output PRIVATE CLI11::CLI11)

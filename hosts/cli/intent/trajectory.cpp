@@ -1,9 +1,13 @@
 #include "intent/trajectory.h"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cctype>
 #include <cerrno>
 #include <cstdlib>
-#include <fstream>
+#include <cstring>
 
 #include <nlohmann/json.hpp>
 
@@ -15,11 +19,13 @@ namespace {
 
 constexpr const char* kColumns[8] = {"t", "x", "y", "z", "qx", "qy", "qz", "qw"};
 
-std::string trim(const std::string& s) {
+constexpr std::size_t kMaxLine = std::size_t{1} << 20;
+
+std::string trim(std::string_view s) {
   std::size_t b = 0, e = s.size();
   while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
   while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
-  return s.substr(b, e - b);
+  return std::string(s.substr(b, e - b));
 }
 
 // A whole field as a double (strtod accepts nan/inf: the tracker rejects those with the line).
@@ -45,6 +51,38 @@ std::vector<std::string> split(const std::string& line) {
   return fields;
 }
 
+// A JSON line is one flat object; anything deeper is refused before it is parsed (a line of
+// 100,000 brackets would otherwise reach nlohmann's recursive dump() in the message).
+bool flat_json(const std::string& line) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (const char c : line) {
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+    } else if (c == '"') {
+      in_string = true;
+    } else if (c == '{' || c == '[') {
+      if (++depth > 1) return false;
+    } else if (c == '}' || c == ']') {
+      --depth;
+    }
+  }
+  return true;
+}
+
+std::string json_value_text(const nlohmann::json& f) {
+  std::string text =
+      f.is_structured() ? std::string(f.is_array() ? "an array" : "an object") : f.dump();
+  if (text.size() > 40) text = text.substr(0, 37) + "...";
+  return text;
+}
+
 EndEffectorSample from_values(const double v[8]) {
   EndEffectorSample s;
   s.t = v[0];
@@ -55,65 +93,120 @@ EndEffectorSample from_values(const double v[8]) {
 
 }  // namespace
 
-std::vector<TrajectorySample> read_trajectory(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw InputError("cannot read trajectory '" + path + "'");
-  auto fail = [&path](int line, const std::string& why) {
-    throw InputError("trajectory '" + path + "' line " + std::to_string(line) + ": " + why);
-  };
-  std::vector<TrajectorySample> out;
-  std::string raw;
-  int line_no = 0;
-  bool seen_content = false;
-  while (std::getline(in, raw)) {
-    ++line_no;
-    const std::string line = trim(raw);
-    if (line.empty() || line[0] == '#') continue;
-    const bool first = !seen_content;
-    seen_content = true;
-    double v[8];
-    if (line[0] == '{') {  // a JSON line
-      const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
-      if (j.is_discarded() || !j.is_object()) fail(line_no, "not a JSON object");
-      for (int k = 0; k < 8; ++k) {
-        if (!j.contains(kColumns[k])) {
-          fail(line_no, std::string("missing key \"") + kColumns[k] +
-                            "\" (expected t, x, y, z, qx, qy, qz, qw)");
-        }
-        const nlohmann::json& f = j.at(kColumns[k]);
-        if (f.is_number()) {
-          v[k] = f.get<double>();
-        } else if (f.is_null()) {
-          v[k] = kNaN;  // JSON has no NaN; null is "unknown" and the tracker rejects it
-        } else {
-          fail(line_no, std::string("\"") + kColumns[k] + "\" is not a number: " + f.dump());
-        }
+namespace {
+
+[[noreturn]] void line_error(const std::string& path, int line_no, const std::string& why) {
+  throw InputError("trajectory '" + path + "' line " + std::to_string(line_no) + ": " + why);
+}
+
+}  // namespace
+
+bool parse_trajectory_line(std::string_view raw, int line_no, bool first_content,
+                           const std::string& path, TrajectorySample* out) {
+  const auto fail = [&](const std::string& why) { line_error(path, line_no, why); };
+  const std::string line = trim(raw);
+  if (line.empty() || line[0] == '#') return false;
+  double v[8];
+  if (line[0] == '{') {  // a JSON line
+    if (!flat_json(line)) fail("not a flat JSON object (nested values)");
+    const nlohmann::json j = nlohmann::json::parse(line, nullptr, false);
+    if (j.is_discarded() || !j.is_object()) fail("not a JSON object");
+    for (int k = 0; k < 8; ++k) {
+      if (!j.contains(kColumns[k])) {
+        fail(std::string("missing key \"") + kColumns[k] +
+             "\" (expected t, x, y, z, qx, qy, qz, qw)");
       }
-    } else {
-      const std::vector<std::string> fields = split(line);
-      if (first && fields.size() == 8) {  // a header?
-        bool header = true;
-        for (int k = 0; k < 8; ++k)
-          header = header && trim(fields[static_cast<std::size_t>(k)]) == kColumns[k];
-        if (header) continue;
-      }
-      if (fields.size() != 8) {
-        fail(line_no, "expected 8 comma-separated numbers t,x,y,z,qx,qy,qz,qw, got " +
-                          std::to_string(fields.size()) + " fields");
-      }
-      for (int k = 0; k < 8; ++k) {
-        if (!parse_double(fields[static_cast<std::size_t>(k)], &v[k])) {
-          fail(line_no, std::string("column ") + std::to_string(k + 1) + " (" + kColumns[k] +
-                            ") is not a number: '" + trim(fields[static_cast<std::size_t>(k)]) +
-                            "'");
-        }
+      const nlohmann::json& f = j.at(kColumns[k]);
+      if (f.is_number()) {
+        v[k] = f.get<double>();
+      } else if (f.is_null()) {
+        v[k] = kNaN;  // JSON has no NaN; null is "unknown" and the tracker rejects it
+      } else {
+        fail(std::string("\"") + kColumns[k] + "\" is not a number: " + json_value_text(f));
       }
     }
-    out.push_back({from_values(v), line_no});
+  } else {
+    const std::vector<std::string> fields = split(line);
+    if (first_content && fields.size() == 8) {  // a header?
+      bool header = true;
+      for (int k = 0; k < 8; ++k)
+        header = header && trim(fields[static_cast<std::size_t>(k)]) == kColumns[k];
+      if (header) return false;
+    }
+    if (fields.size() != 8) {
+      fail("expected 8 comma-separated numbers t,x,y,z,qx,qy,qz,qw, got " +
+           std::to_string(fields.size()) + " fields");
+    }
+    for (int k = 0; k < 8; ++k) {
+      if (!parse_double(fields[static_cast<std::size_t>(k)], &v[k])) {
+        std::string field = trim(fields[static_cast<std::size_t>(k)]);
+        if (field.size() > 40) field = field.substr(0, 37) + "...";
+        fail(std::string("column ") + std::to_string(k + 1) + " (" + kColumns[k] +
+             ") is not a number: '" + field + "'");
+      }
+    }
   }
-  if (in.bad()) throw InputError("cannot read trajectory '" + path + "'");
-  if (out.empty()) throw InputError("trajectory '" + path + "': no samples");
-  return out;
+  *out = {from_values(v), line_no};
+  return true;
+}
+
+TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
+  // Non-blocking open and a check on the same descriptor: a FIFO is refused, not waited on.
+  fd_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK | O_CLOEXEC | O_NOCTTY);
+  if (fd_ < 0) {
+    throw InputError("cannot read trajectory '" + path +
+                     "': " + (errno == ENOENT ? "no such file" : std::strerror(errno)));
+  }
+  struct stat st {};
+  if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
+    throw InputError("cannot read trajectory '" + path +
+                     "': " + (S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file"));
+  }
+}
+
+TrajectoryReader::~TrajectoryReader() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+bool TrajectoryReader::next_line(std::string_view* line) {
+  while (true) {
+    const std::size_t nl = buffer_.find('\n', start_);
+    if (nl != std::string::npos || (eof_ && start_ < buffer_.size())) {
+      const std::size_t end = nl == std::string::npos ? buffer_.size() : nl;
+      *line = std::string_view(buffer_).substr(start_, end - start_);
+      start_ = nl == std::string::npos ? buffer_.size() : nl + 1;
+      ++line_;
+      return true;
+    }
+    if (eof_) return false;
+    if (buffer_.size() - start_ > kMaxLine) {
+      throw InputError("trajectory '" + path_ + "' line " + std::to_string(line_ + 1) +
+                       ": longer than " + std::to_string(kMaxLine) + " bytes");
+    }
+    buffer_.erase(0, start_);
+    start_ = 0;
+    char chunk[65536];
+    const ssize_t r = ::read(fd_, chunk, sizeof chunk);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) throw InputError("cannot read trajectory '" + path_ + "': " + std::strerror(errno));
+    if (r == 0) eof_ = true;
+    buffer_.append(chunk, static_cast<std::size_t>(r));
+  }
+}
+
+bool TrajectoryReader::next(TrajectorySample* out) {
+  std::string_view line;
+  while (next_line(&line)) {
+    const bool first = !seen_content_;
+    const std::string trimmed = trim(line);
+    if (!trimmed.empty() && trimmed[0] != '#') seen_content_ = true;
+    if (parse_trajectory_line(line, line_, first, path_, out)) {
+      ++samples_;
+      return true;
+    }
+  }
+  if (samples_ == 0) throw InputError("trajectory '" + path_ + "': no samples");
+  return false;
 }
 
 }  // namespace primgrasp::cli

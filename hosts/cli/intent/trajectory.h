@@ -4,7 +4,7 @@
 #pragma once
 
 #include <string>
-#include <vector>
+#include <string_view>
 
 #include "primgrasp/intent_scorer.h"
 
@@ -15,8 +15,37 @@ struct TrajectorySample {
   int line = 0;  // 1-based line in the file
 };
 
-// Throws InputError "trajectory 'f.csv' line 7: ..." for an unreadable file, a malformed row or
-// a file without samples. Values are not checked here (the tracker rejects NaN poses).
-std::vector<TrajectorySample> read_trajectory(const std::string& path);
+// One line of a trajectory file. False for a line without a sample: blank, a '#' comment, or
+// the CSV header when it is the first line with content (`first_content`). Throws InputError
+// "trajectory 'f.csv' line 7: ..." for a malformed row. Values are not checked here (the
+// tracker rejects NaN poses).
+bool parse_trajectory_line(std::string_view line, int line_no, bool first_content,
+                           const std::string& path, TrajectorySample* out);
+
+// A trajectory file read sample by sample: memory does not grow with the file's length.
+class TrajectoryReader {
+ public:
+  // Throws InputError for a file that cannot be opened or is not a regular file.
+  explicit TrajectoryReader(const std::string& path);
+  ~TrajectoryReader();
+  TrajectoryReader(const TrajectoryReader&) = delete;
+  TrajectoryReader& operator=(const TrajectoryReader&) = delete;
+
+  // The next sample; false at the end. Throws InputError for a malformed row, a line longer
+  // than 1 MiB, a read error, or a file without any sample (at its end).
+  bool next(TrajectorySample* out);
+
+ private:
+  bool next_line(std::string_view* line);
+
+  std::string path_;
+  int fd_ = -1;
+  std::string buffer_;
+  std::size_t start_ = 0;  // of the unread part of buffer_
+  bool eof_ = false;
+  int line_ = 0;
+  bool seen_content_ = false;
+  std::size_t samples_ = 0;
+};
 
 }  // namespace primgrasp::cli
