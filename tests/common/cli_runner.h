@@ -36,4 +36,14 @@ inline RunResult run_cli(const std::string& cli, const std::filesystem::path& di
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
 }
 
+// A shell command (the caller's quoting, redirections and limits), run in a subshell so that
+// its own redirections win; stdin from /dev/null, captures as run_cli's.
+inline RunResult run_shell(const std::string& command, const std::filesystem::path& dir) {
+  const std::filesystem::path out = dir / "stdout.txt", err = dir / "stderr.txt";
+  const std::string cmd =
+      "( " + command + " ) >'" + out.string() + "' 2>'" + err.string() + "' </dev/null";
+  const int status = std::system(cmd.c_str());
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, slurp(out), slurp(err)};
+}
+
 }  // namespace primgrasp::cli_support
