@@ -199,15 +199,17 @@ std::vector<Case> cases() {
                "ascii data line 9: expected 3 values \\(x y z\\), got 4",
                detect("a.pcd", pcd_n(1, "ascii") + "0 0 1 5\n")});
   c.push_back({"AsciiMoreRowsThanPoints", 3,
-               "ascii data line 10: more rows than the header's 1 points",
+               "ascii data line 10: more rows than the header's 1 point\\n",
                detect("a.pcd", pcd_n(1, "ascii") + "0 0 1\n0 0 2\n")});
   c.push_back({"TextFile", 3, "not a PCD file: line 1 is 'just some text'",
                detect("t.pcd", "just some text\nand more\n")});
   c.push_back({"RandomBytes", 3, "not a PCD file: line 1 is '\\?\\?",
                detect("r.pcd", std::string("\x89\xfe\x01\x02\x7f\x10\x80\x90", 8))});
-  c.push_back({"PlyTwoHundredMillionVertices", 3, "shorter than its header's element counts need",
+  c.push_back({"PlyTwoHundredMillionVertices", 3,
+               "the header's element counts need at least 2400000123 bytes, the file has 147",
                detect("v.ply", ply(200000000, "binary_little_endian") + std::string(24, '\0'))});
-  c.push_back({"PlyVertexCountMaximum", 3, "shorter than its header's element counts need",
+  c.push_back({"PlyVertexCountMaximum", 3,
+               "element counts need at least 25769803878 bytes, the file has 115",
                detect("v.ply", ply(4294967295u, "ascii") + "0 0 1\n")});
   c.push_back({"PlyNegativeVertexCount", 3,
                "expected `element NAME COUNT` with a count from 0 to 4294967295, got '-5'",
@@ -283,6 +285,11 @@ std::vector<Case> cases() {
                synth("sensor: {width: 8192, height: 8192}\n")});
   c.push_back({"MeshFileIsDevZero", 3, "cannot open /dev/zero: not a regular file",
                synth("objects: [{type: mesh, file: /dev/zero, position: [0, 0]}]\n")});
+  c.push_back({"SparseGigabyteMesh", 3, "is 1073741824 bytes, more than the 268435456 allowed",
+               [](const Dir& d) {
+                 fs::resize_file(d.file("big.obj", ""), std::uintmax_t{1} << 30);
+                 return synth("objects: [{type: mesh, file: big.obj, position: [0, 0]}]\n")(d);
+               }});
   // ---- detections and trajectories -----------------------------------------------------------
   c.push_back({"SummaryOfEmptyObject", 3,
                "detection '.*': `schema_version`: expected a value \\(required key\\)",
@@ -300,6 +307,17 @@ std::vector<Case> cases() {
                intent(detection("[[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]"), kTrajectory)});
   c.push_back({"RejectedSampleLeavesNoOutput", 3, "line 2: sample rejected: time goes backwards",
                intent(detection(kRigid), "1,0,0,0.5,0,0,0,1\n0,0,0,0.3,0,0,0,1\n")});
+  c.push_back({"DevZeroAsDetection", 3, "cannot read detection '/dev/zero': not a regular file",
+               [](const Dir& d) {
+                 return "intent /dev/zero " + q(d.file("t.csv", kTrajectory)) + " --output " +
+                        q(d / "out.json");
+               }});
+  c.push_back({"FifoAsTrajectory", 3,
+               "cannot read trajectory '.*': not a regular file \\(a FIFO\\)", [](const Dir& d) {
+                 ::mkfifo((d / "t.csv").c_str(), 0600);
+                 return "intent " + q(d.file("d.json", detection(kRigid))) + " " + q(d / "t.csv") +
+                        " --output " + q(d / "out.json");
+               }});
   // ---- outputs -------------------------------------------------------------------------------
   c.push_back({"OutputIntoMissingDirectory", 1,
                "output error: cannot write '.*': no such directory", [](const Dir& d) {

@@ -148,7 +148,8 @@ json resolve_plain(const std::string& s) {
 json to_json(const YAML::Node& node, Path& path, Marks& marks, Budget& budget,
              const std::string& source, const std::string& prefix) {
   if (path.size() > kMaxDepth) {
-    too_large("nested more than " + std::to_string(kMaxDepth) + " levels deep", prefix, path, node,
+    const Path top(path.begin(), path.begin() + 2);  // where it starts; the rest is repetition
+    too_large("nested more than " + std::to_string(kMaxDepth) + " levels deep", prefix, top, node,
               source);
   }
   std::string pointer = pointer_of(path);

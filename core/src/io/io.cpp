@@ -38,9 +38,10 @@ std::string read_checked(io::InputFile& file, bool ply) {
   if (!file.read(0, prefix, &bytes)) throw io::FormatError(file.reason());
   std::uint64_t end = file.size();
   if (ply) {
-    if (io::ply_min_bytes(bytes) > file.size()) {
-      throw io::FormatError("the file of " + std::to_string(file.size()) +
-                            " bytes is shorter than its header's element counts need");
+    const std::uint64_t need = io::ply_min_bytes(bytes);
+    if (need > file.size()) {
+      throw io::FormatError("the header's element counts need at least " + std::to_string(need) +
+                            " bytes, the file has " + std::to_string(file.size()));
     }
   } else {
     const io::PcdHeader h = io::parse_pcd_header(bytes);

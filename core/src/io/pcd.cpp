@@ -321,7 +321,10 @@ class AsciiBody {
       split(body.substr(pos, end - pos), &tokens_);
       pos = end + 1;
       if (tokens_.empty()) continue;
-      if (row == n) fail(line, "more rows than the header's " + std::to_string(n) + " points");
+      if (row == n) {
+        fail(line,
+             "more rows than the header's " + std::to_string(n) + (n == 1 ? " point" : " points"));
+      }
       this->row(line, d_.storage.data() + row * h_.point_step);
       ++row;
     }
@@ -427,7 +430,7 @@ std::uint64_t pcd_bytes_needed(const PcdHeader& h, std::uint64_t file_size,
                                std::string_view size_words) {
   const std::uint64_t body = file_size - std::min<std::uint64_t>(file_size, h.data_offset);
   const std::uint64_t n = h.points();
-  const std::string points = std::to_string(n) + " points";
+  const std::string points = std::to_string(n) + (n == 1 ? " point" : " points");
   if (h.encoding == PcdEncoding::kAscii) {
     const std::uint64_t values = n * h.values_per_point();
     if (body + 1 < 2 * values) {

@@ -159,8 +159,11 @@ TrajectoryReader::TrajectoryReader(const std::string& path) : path_(path) {
   }
   struct stat st {};
   if (::fstat(fd_, &st) != 0 || !S_ISREG(st.st_mode)) {
-    throw InputError("cannot read trajectory '" + path +
-                     "': " + (S_ISDIR(st.st_mode) ? "is a directory" : "not a regular file"));
+    const char* kind = S_ISDIR(st.st_mode)    ? "is a directory"
+                       : S_ISFIFO(st.st_mode) ? "not a regular file (a FIFO)"
+                       : S_ISCHR(st.st_mode)  ? "not a regular file (a character device)"
+                                              : "not a regular file";
+    throw InputError("cannot read trajectory '" + path + "': " + kind);
   }
 }
 
