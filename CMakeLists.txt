@@ -32,6 +32,7 @@ option(PRIMGRASP_BUILD_TESTS "Build the tests" ON)
 
 include(PrimgraspDependencies)
 include(PrimgraspTargets)
+include(PrimgraspSanitize)
 
 # Warnings on every target of this project (third-party headers come in as system headers).
 if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")

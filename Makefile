@@ -5,7 +5,7 @@ CMAKE_FLAGS ?=
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PACKAGES := $(shell grep -v '^\s*\#' cmake/debian-packages.txt)
 
-.PHONY: all build configure deps demo test eval bench install clean
+.PHONY: all build configure deps demo test test-asan eval bench install clean
 
 all: build
 
@@ -37,6 +37,19 @@ demo: deps build
 
 test: deps build
 	ctest --test-dir $(BUILD_DIR) --output-on-failure -j$(JOBS)
+
+# The whole test suite, plugins included, built with AddressSanitizer and UBSan (any report
+# aborts the test) in its own directory (docs/reliability.md). ASAN_TESTS (a ctest -R regex)
+# runs a subset.
+ASAN_DIR ?= build-asan
+ASAN_TESTS ?=
+export ASAN_OPTIONS ?= detect_leaks=1:strict_init_order=1:detect_stack_use_after_return=1
+export UBSAN_OPTIONS ?= print_stacktrace=1:halt_on_error=1
+test-asan: deps
+	cmake -S . -B $(ASAN_DIR) -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DPRIMGRASP_SANITIZE=ON $(CMAKE_FLAGS)
+	cmake --build $(ASAN_DIR) -j$(JOBS)
+	ctest --test-dir $(ASAN_DIR) --output-on-failure -j$(JOBS) $(if $(ASAN_TESTS),-R '$(ASAN_TESTS)')
 
 # The full benchmarks (docs/eval.md): reruns everything and rewrites docs/results.md.
 EVAL_RUNS ?= 10

@@ -4,6 +4,11 @@ if(NOT benchmark_FOUND)
   message(STATUS "primgrasp_bench: Google Benchmark (libbenchmark-dev) not found, not built")
   return()
 endif()
+# Its allocation counter replaces malloc, which ASan must own (docs/reliability.md).
+if(PRIMGRASP_SANITIZE)
+  message(STATUS "primgrasp_bench: not built in a sanitizer build")
+  return()
+endif()
 
 add_executable(primgrasp_bench
   main.cpp

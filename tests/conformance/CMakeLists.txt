@@ -35,9 +35,17 @@ set(pg_oot_src ${PROJECT_SOURCE_DIR}/docs/examples/ellipsoid)
 add_test(NAME out_of_tree.install
   COMMAND ${CMAKE_COMMAND} -E env --unset=DESTDIR
           ${CMAKE_COMMAND} --install ${PROJECT_BINARY_DIR} --prefix ${pg_oot}/prefix)
+# A sanitizer build's library needs the consumer built with the same runtime.
+set(pg_oot_flags)
+if(PRIMGRASP_SANITIZE)
+  foreach(kind EXE SHARED MODULE)
+    list(APPEND pg_oot_flags "-DCMAKE_${kind}_LINKER_FLAGS=-fsanitize=address,undefined")
+  endforeach()
+  list(APPEND pg_oot_flags "-DCMAKE_CXX_FLAGS=${PRIMGRASP_SANITIZER_CXX_FLAGS}")
+endif()
 add_test(NAME out_of_tree.configure
   COMMAND ${CMAKE_COMMAND} -S ${pg_oot_src} -B ${pg_oot}/build -DCMAKE_BUILD_TYPE=Release
-          -DCMAKE_PREFIX_PATH=${pg_oot}/prefix)
+          -DCMAKE_PREFIX_PATH=${pg_oot}/prefix ${pg_oot_flags})
 add_test(NAME out_of_tree.build COMMAND ${CMAKE_COMMAND} --build ${pg_oot}/build -j2)
 add_test(NAME out_of_tree.conformance COMMAND ${pg_oot}/build/ellipsoid_conformance)
 add_test(NAME out_of_tree.detect

@@ -7,12 +7,15 @@ target_compile_definitions(test_detector_threads PRIVATE
   PG_BROKEN_DIR="${PROJECT_BINARY_DIR}/tests/conformance_plugins")
 
 # Steady-state heap allocations of a reused Detector: the bench's allocation counter
-# replaces malloc and operator new in this executable only.
-primgrasp_add_test(test_detector_steady_allocations
-  SOURCES test_steady_allocations.cpp ${PROJECT_SOURCE_DIR}/tests/bench/alloc_counter.cpp
-  LIBS primgrasp_core nlohmann_json::nlohmann_json Eigen3::Eigen LABELS detector)
-add_dependencies(test_detector_steady_allocations pg_primitive_sphere pg_primitive_cylinder
-  pg_primitive_box pg_robot_parallel_gripper)
+# replaces malloc and operator new in this executable only -- so not in a sanitizer build, where
+# ASan owns malloc (docs/reliability.md).
+if(NOT PRIMGRASP_SANITIZE)
+  primgrasp_add_test(test_detector_steady_allocations
+    SOURCES test_steady_allocations.cpp ${PROJECT_SOURCE_DIR}/tests/bench/alloc_counter.cpp
+    LIBS primgrasp_core nlohmann_json::nlohmann_json Eigen3::Eigen LABELS detector)
+  add_dependencies(test_detector_steady_allocations pg_primitive_sphere pg_primitive_cylinder
+    pg_primitive_box pg_robot_parallel_gripper)
+endif()
 
 # The detector's scheduler on its own (internal header).
 primgrasp_add_test(test_task_queue SOURCES test_task_queue.cpp LABELS detector unit)

@@ -1,0 +1,30 @@
+# Sanitizer and fuzzing builds (docs/reliability.md): each in its own build directory.
+#
+# PRIMGRASP_SANITIZE: AddressSanitizer and UndefinedBehaviorSanitizer on every target of the
+# project, plugins included; any report aborts (`make test-asan`, build-asan/).
+# PRIMGRASP_FUZZ: clang's libFuzzer targets of fuzz/ with ASan and UBSan (`make fuzz`,
+# build-fuzz/); every library is built with coverage instrumentation for them.
+option(PRIMGRASP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(PRIMGRASP_FUZZ "Build the libFuzzer targets of fuzz/ (clang)" OFF)
+
+set(PRIMGRASP_SANITIZER_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all
+  -fno-omit-frame-pointer)
+# Eigen stops trusting malloc's 16-byte alignment under ASan and frees through its own aligned
+# allocator; memory that the uninstrumented PCL, Ceres or CGAL allocated and this code frees (or
+# the other way round) would then be freed wrongly. Keep the system libraries' choice.
+if(PRIMGRASP_SANITIZE OR PRIMGRASP_FUZZ)
+  add_compile_definitions(EIGEN_MALLOC_ALREADY_ALIGNED=1)
+endif()
+# The same flags as one string, for projects built against this one (tests/conformance).
+string(JOIN " " PRIMGRASP_SANITIZER_CXX_FLAGS ${PRIMGRASP_SANITIZER_FLAGS}
+  -DEIGEN_MALLOC_ALREADY_ALIGNED=1)
+if(PRIMGRASP_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "PRIMGRASP_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(${PRIMGRASP_SANITIZER_FLAGS} -fsanitize=fuzzer-no-link)
+  add_link_options(-fsanitize=address,undefined)
+elseif(PRIMGRASP_SANITIZE)
+  add_compile_options(${PRIMGRASP_SANITIZER_FLAGS})
+  add_link_options(-fsanitize=address,undefined)
+endif()
