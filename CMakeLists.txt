@@ -49,6 +49,9 @@ add_subdirectory(hosts)
 if(PRIMGRASP_BUILD_TESTS)
   add_subdirectory(tests)
 endif()
+if(PRIMGRASP_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 # ---- install: schemas and the CMake package (conformance kit helper) ---------------------------
 # `cmake --install build --prefix P` gives P/lib/cmake/primgrasp/primgraspConfig.cmake, so that

@@ -5,7 +5,7 @@ CMAKE_FLAGS ?=
 SUDO := $(shell [ "$$(id -u)" = 0 ] || echo sudo)
 PACKAGES := $(shell grep -v '^\s*\#' cmake/debian-packages.txt)
 
-.PHONY: all build configure deps demo test test-asan eval bench install clean
+.PHONY: all build configure deps demo test test-asan fuzz eval bench install clean
 
 all: build
 
@@ -50,6 +50,23 @@ test-asan: deps
 	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DPRIMGRASP_SANITIZE=ON $(CMAKE_FLAGS)
 	cmake --build $(ASAN_DIR) -j$(JOBS)
 	ctest --test-dir $(ASAN_DIR) --output-on-failure -j$(JOBS) $(if $(ASAN_TESTS),-R '$(ASAN_TESTS)')
+
+# libFuzzer targets, one per parser (fuzz/, docs/reliability.md), built with clang, ASan and
+# UBSan in their own directory; seeds from ../shared/data and the bad-input cases; each target
+# runs FUZZ_SECONDS (or FUZZ_RUNS executions) and prints its executions and coverage.
+FUZZ_DIR ?= build-fuzz
+FUZZ_SECONDS ?= 60
+FUZZ_RUNS ?=
+FUZZ_TARGETS ?= pcd ply config scene detection trajectory plugin_descriptor
+fuzz: deps
+	@$(MAKE) --no-print-directory deps PACKAGES="clang-14 libclang-rt-14-dev python3"
+	cmake -S . -B $(FUZZ_DIR) -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+	  -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -gline-tables-only -DNDEBUG" -DPRIMGRASP_FUZZ=ON \
+	  -DPRIMGRASP_BUILD_TESTS=OFF $(CMAKE_FLAGS)
+	cmake --build $(FUZZ_DIR) -j$(JOBS) --target fuzz
+	rm -rf $(FUZZ_DIR)/fuzz-seeds && python3 fuzz/make_seeds.py $(FUZZ_DIR)/fuzz-seeds
+	@fail=0; for t in $(FUZZ_TARGETS); do \
+	  fuzz/run_fuzzer.sh $(FUZZ_DIR) $$t $(FUZZ_SECONDS) $(FUZZ_RUNS) || fail=1; done; exit $$fail
 
 # The full benchmarks (docs/eval.md): reruns everything and rewrites docs/results.md.
 EVAL_RUNS ?= 10
