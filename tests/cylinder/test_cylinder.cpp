@@ -503,7 +503,8 @@ TEST_F(CylinderTest, PointBudgetKeepsTheFit) {
   EXPECT_EQ(
       testing::config_error("primitives: [cylinder]\ncylinder:\n  ransac:\n    max_points: -1\n",
                             cylinder_descriptor()),
-      "`cylinder.ransac.max_points`: expected an integer >= 0, got -1, at deploy.yaml:4");
+      "`cylinder.ransac.max_points`: expected an integer >= 0 and <= 1000000, got -1, at "
+      "deploy.yaml:4");
 }
 
 // The plugin's RANSAC inlier count (cylinder_fit.cpp) must count exactly what PCL's does, or
@@ -703,7 +704,8 @@ TEST(CylinderConfig, BadValuesThrowConfigError) {
   const std::string head = "primitives: [cylinder]\ncylinder:\n";
   EXPECT_EQ(
       testing::config_error(head + "  ransac:\n    max_iterations: 0\n", cylinder_descriptor()),
-      "`cylinder.ransac.max_iterations`: expected an integer >= 1, got 0, at deploy.yaml:4");
+      "`cylinder.ransac.max_iterations`: expected an integer >= 1 and <= 1000000, got 0, at "
+      "deploy.yaml:4");
   EXPECT_EQ(testing::config_error(head + "  ransac:\n    normal_distance_weight: 2\n",
                                   cylinder_descriptor()),
             "`cylinder.ransac.normal_distance_weight`: expected a number >= 0 and <= 1, got 2, at "

@@ -218,9 +218,15 @@ TEST(SphereConfig, DefaultsAndErrors) {
             "`sphere.radius`: unknown key (expected one of: band, min_inlier_ratio, radius_max, "
             "radius_min, ransac), at deploy.yaml:3");
   EXPECT_EQ(testing::config_error(head + "  ransac:\n    max_iterations: 0\n", sphere_descriptor()),
-            "`sphere.ransac.max_iterations`: expected an integer >= 1, got 0, at deploy.yaml:4");
+            "`sphere.ransac.max_iterations`: expected an integer >= 1 and <= 1000000, got 0, at "
+            "deploy.yaml:4");
+  EXPECT_EQ(testing::config_error(head + "  ransac:\n    max_iterations: 2000000000\n",
+                                  sphere_descriptor()),
+            "`sphere.ransac.max_iterations`: expected an integer >= 1 and <= 1000000, got "
+            "2000000000, at deploy.yaml:4");
   EXPECT_EQ(testing::config_error(head + "  ransac:\n    max_points: -1\n", sphere_descriptor()),
-            "`sphere.ransac.max_points`: expected an integer >= 0, got -1, at deploy.yaml:4");
+            "`sphere.ransac.max_points`: expected an integer >= 0 and <= 1000000, got -1, at "
+            "deploy.yaml:4");
   EXPECT_EQ(testing::config_error(head + "  radius_min: 0.3\n", sphere_descriptor()),
             "`sphere.radius_max`: expected a number > radius_min (0.3), got 0.2");
   // The schema is JSON and carries the same defaults.

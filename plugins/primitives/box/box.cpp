@@ -39,11 +39,11 @@ constexpr const char* kSchema = R"json({
       "properties": {
         "distance_threshold": {"description": "RANSAC inlier distance, m", "type": "number",
                                "exclusiveMinimum": 0, "default": 0.005},
-        "max_iterations": {"type": "integer", "minimum": 1, "default": 1000},
+        "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 1000},
         "max_points": {"description": "point budget: RANSAC draws and scores planes on an even subsample of at most this many points of the cluster; the least squares, the inliers and the oriented box's rotation search use every point or the same subsample (0: all points)",
-                       "type": "integer", "minimum": 0, "default": 2000},
+                       "type": "integer", "minimum": 0, "maximum": 1000000, "default": 2000},
         "min_points": {"description": "a plane needs at least this many inliers",
-                       "type": "integer", "minimum": 3, "default": 30},
+                       "type": "integer", "minimum": 3, "maximum": 1000000, "default": 30},
         "min_fraction": {"description": "... and at least this fraction of the cluster",
                          "type": "number", "minimum": 0, "maximum": 1, "default": 0.05}
       },

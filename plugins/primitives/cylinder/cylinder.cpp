@@ -35,9 +35,9 @@ const char* const kSchema = R"json({
           "description": "inlier distance to the cylinder surface, m (also of the final inliers)"},
         "normal_distance_weight": {"type": "number", "minimum": 0, "maximum": 1, "default": 0.1,
           "description": "weight of the normal's angular distance in the RANSAC inlier test"},
-        "max_iterations": {"type": "integer", "minimum": 1, "default": 1000,
+        "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 1000,
           "description": "RANSAC iterations at most"},
-        "max_points": {"type": "integer", "minimum": 0, "default": 2000,
+        "max_points": {"type": "integer", "minimum": 0, "maximum": 1000000, "default": 2000,
           "description": "point budget: RANSAC and the LM refinement use an even subsample of at most this many points of the cluster; the final inliers, c_c, c_h and protrusions use every point (0: all points)"}
       },
       "default": {}
@@ -46,7 +46,7 @@ const char* const kSchema = R"json({
       "description": "a fit needs at least this fraction of the cluster as inliers"},
     "min_arc_deg": {"type": "number", "minimum": 0, "maximum": 360, "default": 90,
       "description": "a fit's inliers must cover at least this much of the circumference, degrees (rejects planes fitted as huge cylinders)"},
-    "normal_neighbors": {"type": "integer", "minimum": 3, "default": 20,
+    "normal_neighbors": {"type": "integer", "minimum": 3, "maximum": 1000, "default": 20,
       "description": "k nearest neighbours of the normal estimation, when the cluster has no normals"},
     "upright_max_tilt_deg": {"type": "number", "minimum": 0, "maximum": 90, "default": 45,
       "description": "a cylinder whose axis is at most this angle from Z is upright, else lateral, degrees"},
@@ -63,7 +63,7 @@ const char* const kSchema = R"json({
           "description": "and at most this beyond the surface, m"},
         "cluster_tolerance": {"type": "number", "exclusiveMinimum": 0, "default": 0.01,
           "description": "Euclidean clustering distance of protrusion points, m"},
-        "min_points": {"type": "integer", "minimum": 1, "default": 30,
+        "min_points": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 30,
           "description": "smallest protrusion cluster, points"}
       },
       "default": {}

@@ -34,9 +34,9 @@ const char* const kSchema = R"json({
       "properties": {
         "distance_threshold": {"type": "number", "exclusiveMinimum": 0, "default": 0.005,
           "description": "inlier distance to the sphere surface, m (RANSAC and final inliers)"},
-        "max_iterations": {"type": "integer", "minimum": 1, "default": 1000,
+        "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 1000,
           "description": "RANSAC iterations"},
-        "max_points": {"type": "integer", "minimum": 0, "default": 2000,
+        "max_points": {"type": "integer", "minimum": 0, "maximum": 1000000, "default": 2000,
           "description": "point budget: RANSAC and the LM refinement use an even subsample of at most this many points of the cluster, the final inliers every point (0: all points)"}
       },
       "default": {}
