@@ -189,7 +189,8 @@ json to_json(const YAML::Node& node, Path& path, Marks& marks, Budget& budget,
     case YAML::NodeType::Map: {
       json out = json::object();
       for (auto it = node.begin(); it != node.end(); ++it) {
-        const YAML::Node& k = it->first;
+        // A copy: `it->` returns a proxy that dies with the statement, and with it `first`.
+        const YAML::Node k = it->first;
         if (!k.IsScalar()) {
           throw ConfigError("`" + display(prefix, path) + "`: expected a plain key, got a " +
                             (k.IsMap() ? "mapping" : "list") + ", at " + location(k, source));
