@@ -167,6 +167,12 @@ struct SceneResult {
   std::vector<SceneObjectResult> objects;
   int detected_objects = 0;
   double detect_ms = 0;
+  // Segmentation against the labels (docs/eval.md): objects matched one-to-one at IoU >= 0.5,
+  // objects split (>= 2 clusters with >= 10 % of its points each), objects sharing a cluster
+  // with another (the cluster holds >= 10 % of each), and the clustering stage's time (the
+  // workspace points and the segmenter), ms.
+  int matched = 0, over_segmented = 0, under_segmented = 0;
+  double clustering_ms = 0;
   Detection detection;
   PointCloud cloud;
 };
@@ -179,6 +185,9 @@ struct SceneRunOptions {
 std::vector<SceneResult> run_scenes(const SceneRunOptions& options);
 // The subset of an mOSD file name learnN.pcd: box (0-16), cylinder (33-44), else "".
 std::string mosd_subset(const std::string& file);
+// The group of an mOSD learn file for the segmentation table: boxes (0-16), stacked (17-24),
+// occluded (25-32), cylindric (33-44); "" for other names. `number` gets N (-1 if none).
+std::string mosd_group(const std::string& file, int* number = nullptr);
 
 // JSON of the results.
 nlohmann::json to_json(const ViewResult& v);

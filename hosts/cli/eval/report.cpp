@@ -80,11 +80,57 @@ std::string grasps_markdown(const CatalogueRun& run) {
   return s.str();
 }
 
+// Per mOSD group, then the even- and odd-numbered scenes: recall of the labelled objects
+// matched one-to-one, precision of the clusters, over- and under-segmentation rates, the
+// clustering stage's time.
+std::string segmentation_markdown(const std::vector<SceneResult>& scenes) {
+  struct Row {
+    int scenes = 0, objects = 0, matched = 0, clusters = 0, over = 0, under = 0;
+    double ms = 0, max_ms = 0;
+  };
+  const std::vector<std::string> names{
+      "boxes", "stacked", "occluded", "cylindric", "all", "even (development)", "odd (held-out)"};
+  std::map<std::string, Row> rows;
+  for (const SceneResult& r : scenes) {
+    int number = -1;
+    const std::string group = mosd_group(r.file, &number);
+    std::vector<std::string> in{"all"};
+    if (!group.empty()) in.push_back(group);
+    if (number >= 0) in.push_back(number % 2 ? "odd (held-out)" : "even (development)");
+    for (const std::string& k : in) {
+      Row& w = rows[k];
+      ++w.scenes;
+      w.objects += static_cast<int>(r.objects.size());
+      w.matched += r.matched;
+      w.clusters += r.detected_objects;
+      w.over += r.over_segmented;
+      w.under += r.under_segmented;
+      w.ms += r.clustering_ms;
+      w.max_ms = std::max(w.max_ms, r.clustering_ms);
+    }
+  }
+  auto rate = [](int a, int b) { return b ? f(static_cast<double>(a) / b, 3) : std::string("-"); };
+  std::ostringstream s;
+  s << "| scenes | files | labelled objects | recall (1:1, IoU >= 0.5) | precision | "
+       "over-segmented | under-segmented | clustering ms (mean / max) |\n"
+       "|---|---|---|---|---|---|---|---|\n";
+  for (const std::string& k : names) {
+    if (!rows.count(k)) continue;
+    const Row& w = rows[k];
+    s << "| " << k << " | " << w.scenes << " | " << w.objects << " | " << rate(w.matched, w.objects)
+      << " (" << w.matched << ") | " << rate(w.matched, w.clusters) << " (" << w.clusters
+      << " clusters) | " << rate(w.over, w.objects) << " | " << rate(w.under, w.objects) << " | "
+      << f(w.ms / w.scenes, 1) << " / " << f(w.max_ms, 1) << " |\n";
+  }
+  return s.str();
+}
+
 std::string scenes_markdown(const std::vector<SceneResult>& scenes) {
   std::ostringstream s;
+  s << segmentation_markdown(scenes) << "\n";
   s << "| file | subset | plane precision | plane recall | labelled objects | touching | segmented "
-       "(IoU >= 0.5) | classified as expected | detected clusters |\n"
-       "|---|---|---|---|---|---|---|---|---|\n";
+       "(IoU >= 0.5) | classified as expected | detected clusters | matched 1:1 | over | under |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   int eligible = 0, segmented = 0, checked = 0, correct = 0;
   for (const SceneResult& r : scenes) {
     int n = 0, touching = 0, seg = 0, cls = 0, chk = 0;
@@ -104,12 +150,14 @@ std::string scenes_markdown(const std::vector<SceneResult>& scenes) {
     segmented += seg;
     checked += chk;
     correct += cls;
+    const std::string group = mosd_group(r.file);
     s << "| " << std::filesystem::path(r.file).filename().string() << " | "
-      << (r.expect.empty() ? "-" : r.expect) << " | " << f(r.plane_precision, 3) << " | "
-      << f(r.plane_recall, 3) << " | " << n << " | " << touching << " | " << seg << "/"
-      << (n - touching) << " | "
+      << (group.empty() ? (r.expect.empty() ? "-" : r.expect) : group) << " | "
+      << f(r.plane_precision, 3) << " | " << f(r.plane_recall, 3) << " | " << n << " | " << touching
+      << " | " << seg << "/" << (n - touching) << " | "
       << (r.expect.empty() ? std::string("-") : std::to_string(cls) + "/" + std::to_string(chk))
-      << " | " << r.detected_objects << " |\n";
+      << " | " << r.detected_objects << " | " << r.matched << "/" << n << " | " << r.over_segmented
+      << " | " << r.under_segmented << " |\n";
   }
   s << "\nNon-touching labelled objects segmented: **" << segmented << "/" << eligible << " ("
     << f(eligible ? 100.0 * segmented / eligible : NAN)

@@ -1,4 +1,5 @@
 // `eval scenes`: labelled real clouds in the mOSD format (docs/eval.md).
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -27,6 +28,21 @@ std::string mosd_subset(const std::string& file) {
   if (n >= 0 && n <= 16) return "box";
   if (n >= 33 && n <= 44) return "cylinder";
   return "";  // 17-24 stacked, 25-32 occluded: no class check
+}
+
+std::string mosd_group(const std::string& file, int* number) {
+  static const std::regex pattern("learn([0-9]+)\\.pcd$");
+  std::smatch m;
+  const std::string name = std::filesystem::path(file).filename().string();
+  if (number != nullptr) *number = -1;
+  if (!std::regex_search(name, m, pattern)) return "";
+  const int n = std::stoi(m[1]);
+  if (number != nullptr) *number = n;
+  if (n >= 0 && n <= 16) return "boxes";
+  if (n <= 24) return "stacked";
+  if (n <= 32) return "occluded";
+  if (n <= 44) return "cylindric";
+  return "";
 }
 
 namespace {
@@ -66,6 +82,61 @@ bool touches_another(const PointCloud& cloud, const std::vector<int>& object,
       return true;
   }
   return false;
+}
+
+// The segmentation figures of `s` (SceneResult): one-to-one matches at IoU >= iou (greedy by
+// IoU; above 0.5 a match is unique anyway), over- and under-segmented objects.
+void score_segmentation(SceneResult& s, const std::map<int, std::vector<int>>& objects,
+                        double iou) {
+  const std::vector<DetectedObject>& clusters = s.detection.objects;
+  std::vector<int> owner(s.cloud.size(), -1);
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    for (int i : clusters[c].indices) owner[static_cast<std::size_t>(i)] = static_cast<int>(c);
+  }
+  std::vector<std::vector<int>> inter;  // [object][cluster]
+  std::vector<double> size;
+  for (const auto& entry : objects) {
+    inter.emplace_back(clusters.size(), 0);
+    size.push_back(static_cast<double>(entry.second.size()));
+    for (int i : entry.second) {
+      const int c = owner[static_cast<std::size_t>(i)];
+      if (c >= 0) ++inter.back()[static_cast<std::size_t>(c)];
+    }
+  }
+  struct Pair {
+    double iou;
+    std::size_t o, c;
+  };
+  std::vector<Pair> pairs;
+  for (std::size_t o = 0; o < inter.size(); ++o) {
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      const double u = size[o] + static_cast<double>(clusters[c].indices.size()) - inter[o][c];
+      if (inter[o][c] > 0 && inter[o][c] / u >= iou) pairs.push_back({inter[o][c] / u, o, c});
+    }
+  }
+  std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.iou > b.iou; });
+  std::vector<bool> used_o(inter.size(), false), used_c(clusters.size(), false);
+  for (const Pair& p : pairs) {
+    if (used_o[p.o] || used_c[p.c]) continue;
+    used_o[p.o] = used_c[p.c] = true;
+    ++s.matched;
+  }
+  for (std::size_t o = 0; o < inter.size(); ++o) {
+    int parts = 0;
+    bool shared = false;
+    for (std::size_t c = 0; c < clusters.size(); ++c) {
+      if (inter[o][c] < 0.1 * size[o]) continue;
+      ++parts;
+      for (std::size_t q = 0; q < inter.size(); ++q) {
+        shared = shared || (q != o && inter[q][c] >= 0.1 * size[q]);
+      }
+    }
+    s.over_segmented += parts >= 2 ? 1 : 0;
+    s.under_segmented += shared ? 1 : 0;
+  }
+  for (const StageTiming& t : s.detection.timing_ms) {
+    if (t.stage == "clustering") s.clustering_ms = t.ms;
+  }
 }
 
 }  // namespace
@@ -135,6 +206,7 @@ std::vector<SceneResult> run_scenes(const SceneRunOptions& options) {
       if (o.best_iou == 0) o.detected = "missed";
       s.objects.push_back(o);
     }
+    score_segmentation(s, objects, options.iou);
     results.push_back(std::move(s));
   }
   return results;
@@ -149,6 +221,10 @@ nlohmann::json to_json(const SceneResult& s) {
                         {"precision", num(s.plane_precision)},
                         {"recall", num(s.plane_recall)}}},
                       {"detected_objects", s.detected_objects},
+                      {"matched_one_to_one", s.matched},
+                      {"over_segmented", s.over_segmented},
+                      {"under_segmented", s.under_segmented},
+                      {"clustering_ms", s.clustering_ms},
                       {"detect_ms", s.detect_ms}};
   j["objects"] = nlohmann::json::array();
   for (const SceneObjectResult& o : s.objects) {
