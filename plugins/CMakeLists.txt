@@ -1,7 +1,8 @@
 # Each plugin in its own folder: plugins/primitives/<name>/, plugins/robots/<name>/,
-# plugins/intent/<name>/ (intent scorers).
+# plugins/intent/<name>/ (intent scorers), plugins/segmenters/<name>/.
 file(GLOB plugin_dirs LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/primitives/*
-     ${CMAKE_CURRENT_SOURCE_DIR}/robots/* ${CMAKE_CURRENT_SOURCE_DIR}/intent/*)
+     ${CMAKE_CURRENT_SOURCE_DIR}/robots/* ${CMAKE_CURRENT_SOURCE_DIR}/intent/*
+     ${CMAKE_CURRENT_SOURCE_DIR}/segmenters/*)
 list(SORT plugin_dirs)
 foreach(dir IN LISTS plugin_dirs)
   if(EXISTS ${dir}/CMakeLists.txt)

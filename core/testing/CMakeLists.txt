@@ -2,7 +2,8 @@
 # every check and the GoogleTest registration, so that a plugin's test includes neither valijson
 # nor the checks' templates. Installed (export set primgraspConformanceTargets) as
 # primgrasp::conformance when GoogleTest is present.
-add_library(primgrasp_conformance STATIC conformance.cpp intent_conformance.cpp)
+add_library(primgrasp_conformance STATIC conformance.cpp intent_conformance.cpp
+  segmenter_conformance.cpp)
 add_library(primgrasp::conformance ALIAS primgrasp_conformance)
 target_link_libraries(primgrasp_conformance PUBLIC primgrasp_core GTest::gtest Threads::Threads)
 # valijson is header-only: its include directory, not its target, so the export names no

@@ -335,15 +335,31 @@ CheckResult check_descriptor(const PluginDescriptor* d) {
   if (!detail::descriptor_readable(d, r)) return r;
   detail::check_descriptor_name_version(*d, r);
   if (d->config_schema == nullptr) r.fail("config_schema is null");
-  if (d->kind == PluginKind::kPrimitive) {
-    if (d->make_primitive == nullptr) r.fail("primitive with a null make_primitive");
-    if (d->make_robot_adapter != nullptr) r.fail("primitive that also sets make_robot_adapter");
-  } else if (d->kind == PluginKind::kRobotAdapter) {
-    if (d->make_robot_adapter == nullptr) r.fail("robot with a null make_robot_adapter");
-    if (d->make_primitive != nullptr) r.fail("robot that also sets make_primitive");
-  } else {
-    r.fail("unknown kind " + std::to_string(static_cast<std::uint32_t>(d->kind)));
+  // Each kind's factory set, and no other.
+  const bool primitive = d->make_primitive != nullptr, robot = d->make_robot_adapter != nullptr,
+             scorer = d->make_intent_scorer != nullptr, segmenter = d->make_segmenter != nullptr;
+  const int factories = primitive + robot + scorer + segmenter;
+  bool own = false;
+  switch (d->kind) {
+    case PluginKind::kPrimitive:
+      own = primitive;
+      break;
+    case PluginKind::kRobotAdapter:
+      own = robot;
+      break;
+    case PluginKind::kIntentScorer:
+      own = scorer;
+      break;
+    case PluginKind::kSegmenter:
+      own = segmenter;
+      break;
+    default:
+      r.fail("unknown kind " + std::to_string(static_cast<std::uint32_t>(d->kind)));
+      return r;
   }
+  const std::string kind = to_string(d->kind);
+  if (!own) r.fail(kind + " with a null make_" + (kind == "robot" ? "robot_adapter" : kind));
+  if (factories > (own ? 1 : 0)) r.fail(kind + " that also sets another kind's factory");
   return r;
 }
 

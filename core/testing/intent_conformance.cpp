@@ -22,7 +22,8 @@ CheckResult check_intent_scorer_descriptor(const PluginDescriptor* d) {
     r.merge(check_schema_documented(d->config_schema), "");
   }
   if (d->make_intent_scorer == nullptr) r.fail("intent scorer with a null make_intent_scorer");
-  if (d->make_primitive != nullptr || d->make_robot_adapter != nullptr) {
+  if (d->make_primitive != nullptr || d->make_robot_adapter != nullptr ||
+      d->make_segmenter != nullptr) {
     r.fail("intent scorer that also sets another kind's factory");
   }
   return r;

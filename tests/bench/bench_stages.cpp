@@ -14,6 +14,7 @@
 #include "primgrasp/primitive.h"
 #include "primgrasp/grasp_strategy.h"
 #include "primgrasp/robot_adapter.h"
+#include "primgrasp/segmenter.h"
 #include "scenes.h"
 #include "segmentation/segmentation.h"
 #include "selection/selection.h"
@@ -46,6 +47,9 @@ struct Plugins {
   std::vector<std::shared_ptr<primgrasp::Primitive>> primitives;
   std::vector<std::pair<std::string, primgrasp::Band>> bands;
   std::shared_ptr<primgrasp::RobotAdapter> robot;
+  std::shared_ptr<primgrasp::Segmenter> segmenter;  // the config's
+  // Every segmenter plugin on the search path, with its schema's defaults, for bm_segmenter.
+  std::vector<std::shared_ptr<primgrasp::Segmenter>> segmenters;
 };
 
 const nlohmann::json& subtree(const std::string& name) {
@@ -64,6 +68,11 @@ const Plugins& plugins() {
       out.bands.emplace_back(name, out.primitives.back()->band());
     }
     out.robot = e.registry.create_robot_adapter(e.config.robot, subtree(e.config.robot));
+    out.segmenter = e.registry.create_segmenter(e.config.segmenter, subtree(e.config.segmenter));
+    for (const primgrasp::PluginInfo& info : e.registry.list().found) {
+      if (info.kind != primgrasp::PluginKind::kSegmenter) continue;
+      out.segmenters.push_back(e.registry.create_segmenter(info.name, nlohmann::json::object()));
+    }
     return out;
   }();
   return p;
@@ -87,7 +96,12 @@ const StageInputs& inputs(const SceneSpec& spec) {
   in->viewpoint = t;
   primgrasp::SmoothingOptions no_smoothing = c.smoothing;
   no_smoothing.enabled = false;
-  for (const std::vector<int>& idx : pi::euclidean_clusters(cloud, in->candidates, c.clustering)) {
+  std::vector<std::vector<int>> segmented, clusters;
+  const primgrasp::SegmenterInput seg_in{cloud, in->candidates, in->plane.plane,
+                                         in->frame.camera_to_base, c.clustering.tolerance};
+  plugins().segmenter->segment(seg_in, segmented);
+  pi::finish_clusters(cloud.size(), in->candidates, c.clustering, c.segmenter, segmented, clusters);
+  for (const std::vector<int>& idx : clusters) {
     RawCluster rc;
     rc.indices = idx;
     for (int i : idx) rc.points.push_back(r * cloud.points[i].cast<double>() + t);
@@ -95,7 +109,7 @@ const StageInputs& inputs(const SceneSpec& spec) {
         pi::filter_cluster(rc.points, rc.indices, c.outlier_removal, no_smoothing, in->viewpoint));
     in->raw.push_back(std::move(rc));
   }
-  in->clusters = pi::segment_scene(cloud, c).clusters;
+  in->clusters = pi::segment_scene(cloud, c, *plugins().segmenter).clusters;
   const Plugins& p = plugins();
   for (const primgrasp::Cluster& cl : in->clusters) {
     const pi::SurfaceVariation sv = pi::surface_variation(cl.points, c.selection);
@@ -125,7 +139,7 @@ void bm_load(benchmark::State& state, const SceneSpec* spec) {
 void bm_segment(benchmark::State& state, const SceneSpec* spec) {
   const auto cloud = load_scene(*spec);
   for (auto _ : state) {
-    auto s = primgrasp::internal::segment_scene(*cloud, env().config);
+    auto s = primgrasp::internal::segment_scene(*cloud, env().config, *plugins().segmenter);
     benchmark::DoNotOptimize(s);
   }
 }
@@ -146,18 +160,41 @@ void bm_frame(benchmark::State& state, const SceneSpec* spec) {
   }
 }
 
-// The points above the plane in the workspace, then their Euclidean clusters.
+// The points above the plane in the workspace, then the config's segmenter and the core's
+// checks, size limits and ordering of its clusters.
 void bm_clustering(benchmark::State& state, const SceneSpec* spec) {
   const StageInputs& in = inputs(*spec);
   const primgrasp::DeploymentConfig& c = env().config;
+  std::vector<std::vector<int>> segmented, clusters;
   for (auto _ : state) {
     auto candidates = primgrasp::internal::workspace_points(*in.cloud, in.frame.camera_to_base,
                                                             in.plane.plane, c.workspace);
-    auto clusters = primgrasp::internal::euclidean_clusters(*in.cloud, candidates, c.clustering);
+    const primgrasp::SegmenterInput seg_in{*in.cloud, candidates, in.plane.plane,
+                                           in.frame.camera_to_base, c.clustering.tolerance};
+    plugins().segmenter->segment(seg_in, segmented);
+    primgrasp::internal::finish_clusters(in.cloud->size(), candidates, c.clustering, c.segmenter,
+                                         segmented, clusters);
     benchmark::DoNotOptimize(clusters);
   }
   state.counters["candidates"] = static_cast<double>(in.candidates.size());
   state.counters["clusters"] = static_cast<double>(in.raw.size());
+}
+
+// One segmenter plugin's segment() alone on the scene's candidates (its defaults), one thread:
+// the segmenters side by side in the same run.
+void bm_segmenter(benchmark::State& state, const SceneSpec* spec, std::size_t k) {
+  const StageInputs& in = inputs(*spec);
+  const primgrasp::Segmenter& seg = *plugins().segmenters[k];
+  const primgrasp::SegmenterInput seg_in{*in.cloud, in.candidates, in.plane.plane,
+                                         in.frame.camera_to_base,
+                                         env().config.clustering.tolerance};
+  std::vector<std::vector<int>> clusters;
+  for (auto _ : state) {
+    seg.segment(seg_in, clusters);
+    benchmark::DoNotOptimize(clusters);
+  }
+  state.counters["candidates"] = static_cast<double>(in.candidates.size());
+  state.counters["clusters"] = static_cast<double>(clusters.size());
 }
 
 // Radius outlier removal of every cluster (filter_cluster with smoothing off).
@@ -270,6 +307,9 @@ void register_stage_benchmarks() {
     reg("support_plane", bm_support_plane);
     reg("frame", bm_frame);
     reg("clustering", bm_clustering);
+    for (std::size_t k = 0; k < p.segmenters.size(); ++k) {
+      reg("segmenter_" + p.segmenters[k]->name(), bm_segmenter, k);
+    }
     reg("outlier_removal", bm_outliers);
     reg("mls", bm_mls);
     reg("selection", bm_selection);

@@ -120,7 +120,7 @@ TEST_F(Config, EveryDefaultEqualsOptionsH) {
   EXPECT_EQ(c.primitives, d.primitives);
   EXPECT_EQ(c.robot, d.robot);
   // Absent plugin subtrees get their schema's defaults.
-  ASSERT_EQ(c.plugin_configs.size(), 4u);
+  ASSERT_EQ(c.plugin_configs.size(), 5u);  // 3 primitives, the robot, the segmenter
   EXPECT_DOUBLE_EQ(c.plugin_configs.at("sphere")["radius_max"].get<double>(), 0.2);
   EXPECT_EQ(c.plugin_configs.at("cylinder")["k"], 1);
   EXPECT_EQ(c.plugin_configs.at("box"), nlohmann::json::object());
@@ -181,7 +181,7 @@ parallel_gripper:
   EXPECT_EQ(c.selection.radius_factor, 1.1);
   EXPECT_EQ(c.selection.max_points, 900);
   EXPECT_EQ(c.primitives, (std::vector<std::string>{"box", "sphere"}));
-  EXPECT_EQ(c.plugin_configs.size(), 3u);  // cylinder is not configured
+  EXPECT_EQ(c.plugin_configs.size(), 4u);  // cylinder is not configured
   EXPECT_DOUBLE_EQ(c.plugin_configs.at("sphere")["radius_max"].get<double>(), 0.1);
   EXPECT_EQ(c.plugin_configs.at("sphere")["band"], nlohmann::json::array({0.0, 0.5}));
   EXPECT_DOUBLE_EQ(c.plugin_configs.at("parallel_gripper")["max_opening"].get<double>(), 0.12);
@@ -234,7 +234,8 @@ TEST_F(Config, UnknownCoreKey) {
   const std::string e = error_of("clustering: {}\nclusterin: {}\n");
   EXPECT_EQ(e.rfind("`clusterin`: unknown key (expected one of: clustering, frame,", 0), 0u) << e;
   EXPECT_NE(
-      e.find("or a configured plugin: sphere, cylinder, box, parallel_gripper), at deploy.yaml:2"),
+      e.find("or a configured plugin: sphere, cylinder, box, parallel_gripper, euclidean), at "
+             "deploy.yaml:2"),
       std::string::npos)
       << e;
   // A subtree for a plugin that is not configured is an unknown key too.

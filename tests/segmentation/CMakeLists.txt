@@ -2,7 +2,8 @@ primgrasp_add_test(test_segmentation SOURCES test_segmentation.cpp
   LIBS pg_stage_segmentation pg_stage_support_plane pg_stage_frame pg_stage_clustering
        pg_stage_filtering pg_stage_io pg_stage_base LABELS segmentation)
 # The internal API (core/src/segmentation/segmentation.h and the stage headers).
-target_include_directories(test_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
+target_include_directories(test_segmentation PRIVATE ${PROJECT_SOURCE_DIR}/core/src
+  ${PROJECT_SOURCE_DIR}/plugins/segmenters/euclidean)
 
 # MLS accuracy on synthetic Kinect-like views (stock mode against pcl::MovingLeastSquares).
 primgrasp_add_test(test_smoothing SOURCES test_smoothing.cpp

@@ -18,6 +18,7 @@
 #include "primgrasp/config.h"
 #include "primgrasp/error.h"
 #include "primgrasp/io.h"
+#include "euclidean_segmenter.h"
 #include "segmentation/segmentation.h"
 
 namespace fs = std::filesystem;
@@ -30,6 +31,12 @@ using primgrasp::internal::segment_scene;
 namespace {
 
 const fs::path kScenes = fs::path(PRIMGRASP_SHARED_DATA_DIR) / "scenes";
+
+// The paper's clustering, the default segmenter (plugins/segmenters/euclidean).
+const primgrasp::Segmenter& euclidean() {
+  static const primgrasp::EuclideanSegmenter segmenter;
+  return segmenter;
+}
 
 #define LOAD_OR_SKIP(var, rel)                                                        \
   const fs::path var##_path = kScenes / (rel);                                        \
@@ -121,7 +128,7 @@ TEST(Frame, CameraAxesAndModes) {
 TEST(SegmentScene, MugSceneTableAtZeroAndMugIsOneCluster) {
   LOAD_OR_SKIP(cloud, "pcl/table_scene_mug_stereo_textured.pcd");
   const DeploymentConfig config;
-  const auto s = segment_scene(cloud, config);
+  const auto s = segment_scene(cloud, config, euclidean());
   print_timings("mug", s);
   expect_well_formed(s, cloud);
   ASSERT_TRUE(s.support_plane.found);
@@ -161,7 +168,7 @@ TEST(SegmentScene, MugSceneTableAtZeroAndMugIsOneCluster) {
 TEST(SegmentScene, KrylonHasNoSupportPlane) {
   LOAD_OR_SKIP(cloud, "gpd/krylon.pcd");
   DeploymentConfig config;
-  const auto s = segment_scene(cloud, config);
+  const auto s = segment_scene(cloud, config, euclidean());
   EXPECT_FALSE(s.support_plane.found);
   EXPECT_EQ(s.frame_source, "camera_axes");
   ASSERT_EQ(s.clusters.size(), 1u);
@@ -170,7 +177,7 @@ TEST(SegmentScene, KrylonHasNoSupportPlane) {
   EXPECT_GT(s.clusters[0].points.size(), cloud.size() * 9 / 10);
   config.support_plane.requirement = primgrasp::SupportPlaneOptions::Requirement::kRequired;
   try {
-    segment_scene(cloud, config);
+    segment_scene(cloud, config, euclidean());
     ADD_FAILURE() << "no InputError";
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos);
@@ -180,7 +187,7 @@ TEST(SegmentScene, KrylonHasNoSupportPlane) {
 
 TEST(SegmentScene, FloorSceneFindsPlaneAndObjects) {
   LOAD_OR_SKIP(cloud, "pcl/milk_cartoon_all_small_clorox.pcd");
-  const auto s = segment_scene(cloud, DeploymentConfig{});
+  const auto s = segment_scene(cloud, DeploymentConfig{}, euclidean());
   print_timings("milk", s);
   ASSERT_TRUE(s.support_plane.found);
   EXPECT_EQ(s.frame_source, "support_plane");
@@ -197,7 +204,7 @@ TEST(SegmentScene, BadInputThrowsOneLine) {
   const DeploymentConfig config;
   const auto expect_error = [&](const PointCloud& c, const std::string& needle) {
     try {
-      segment_scene(c, config);
+      segment_scene(c, config, euclidean());
       ADD_FAILURE() << "no InputError for " << needle;
     } catch (const InputError& e) {
       const std::string msg = e.what();
@@ -240,7 +247,7 @@ TEST(SegmentScene, MosdObjectsMatchClusters) {
     ASSERT_EQ(cloud.labels.size(), cloud.size());
     const int number = std::stoi(f.stem().string().substr(5));
     const bool stacked = number >= 17 && number <= 24;
-    const auto s = segment_scene(cloud, config);
+    const auto s = segment_scene(cloud, config, euclidean());
     // Support plane against the table labels.
     std::set<int> inl(s.support_plane.inliers.begin(), s.support_plane.inliers.end());
     std::size_t table = 0, tp = 0;

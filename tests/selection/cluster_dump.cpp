@@ -15,6 +15,7 @@
 #include "primgrasp/io.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/registry.h"
+#include "primgrasp/segmenter.h"
 #include "segmentation/segmentation.h"
 
 using namespace primgrasp;
@@ -38,7 +39,9 @@ int main(int argc, char** argv) {
   PluginRegistry registry;
   const DeploymentConfig config =
       argc > 3 ? load_config(argv[3], registry) : load_config_string("{}\n", "-", registry);
-  const internal::SceneSegmentation scene = internal::segment_scene(cloud, config);
+  const auto segmenter =
+      registry.create_segmenter(config.segmenter, config.plugin_configs.at(config.segmenter));
+  const internal::SceneSegmentation scene = internal::segment_scene(cloud, config, *segmenter);
   std::set<int> gt;
   for (std::size_t i = 0; i < cloud.labels.size(); ++i) {
     if (static_cast<int>(cloud.labels[i] / 10) == id) gt.insert(static_cast<int>(i));

@@ -34,6 +34,7 @@ struct DeploymentConfig {
   int threads = 1;
   std::vector<std::string> primitives{"sphere", "cylinder", "box"};  // primitive plugins, by name
   std::string robot = "parallel_gripper";  // robot adapter plugin, by name
+  std::string segmenter = "euclidean";     // segmenter plugin, by name (primgrasp/segmenter.h)
   // The gripper file that `robot` named (docs/robots.md), else empty. When set, `robot` holds
   // the plugin the file names and that plugin's subtree holds the file's settings.
   std::string gripper_file;

@@ -27,13 +27,19 @@ namespace primgrasp {
 class Primitive;
 class RobotAdapter;
 class IntentScorer;
+class Segmenter;
 
 // The version of this ABI; a plugin built against another is refused. CHANGELOG.md lists what
 // each version changed.
-inline constexpr std::uint32_t kPluginAbiVersion = 5;
+inline constexpr std::uint32_t kPluginAbiVersion = 6;
 
-enum class PluginKind : std::uint32_t { kPrimitive = 1, kRobotAdapter = 2, kIntentScorer = 3 };
-// "primitive", "robot", "intent_scorer"
+enum class PluginKind : std::uint32_t {
+  kPrimitive = 1,
+  kRobotAdapter = 2,
+  kIntentScorer = 3,
+  kSegmenter = 4,
+};
+// "primitive", "robot", "intent_scorer", "segmenter"
 PRIMGRASP_EXPORT const char* to_string(PluginKind kind);
 
 // Factories take the plugin's config subtree, already validated against `config_schema` with
@@ -41,6 +47,7 @@ PRIMGRASP_EXPORT const char* to_string(PluginKind kind);
 using PrimitiveFactory = std::unique_ptr<Primitive> (*)(const nlohmann::json& config);
 using RobotAdapterFactory = std::unique_ptr<RobotAdapter> (*)(const nlohmann::json& config);
 using IntentScorerFactory = std::unique_ptr<IntentScorer> (*)(const nlohmann::json& config);
+using SegmenterFactory = std::unique_ptr<Segmenter> (*)(const nlohmann::json& config);
 
 struct PluginDescriptor {
   std::uint32_t abi_version = kPluginAbiVersion;
@@ -53,6 +60,7 @@ struct PluginDescriptor {
   bool thread_safe = true;                           // const calls may run concurrently
   // Last, so that existing aggregate initialisers of the fields above stay valid.
   IntentScorerFactory make_intent_scorer = nullptr;  // set iff kind == kIntentScorer
+  SegmenterFactory make_segmenter = nullptr;         // set iff kind == kSegmenter
 };
 
 }  // namespace primgrasp

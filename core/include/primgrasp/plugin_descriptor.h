@@ -60,4 +60,14 @@ constexpr PluginDescriptor make_plugin_descriptor(const char* name, const char* 
   return d;
 }
 
+constexpr PluginDescriptor make_plugin_descriptor(const char* name, const char* version,
+                                                  const char* config_schema,
+                                                  SegmenterFactory make_segmenter,
+                                                  bool thread_safe = true) {
+  PluginDescriptor d =
+      detail::descriptor_fields(PluginKind::kSegmenter, name, version, config_schema, thread_safe);
+  d.make_segmenter = make_segmenter;
+  return d;
+}
+
 }  // namespace primgrasp

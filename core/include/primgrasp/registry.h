@@ -4,7 +4,8 @@
 // config), then each directory of the PRIMGRASP_PLUGIN_PATH environment variable (':'
 // separated), then the default directory next to the core library (lib/primgrasp/plugins, both
 // in the build tree and under an install prefix). A plugin named NAME of kind KIND lives in a
-// file `pg_<KIND>_<NAME>.so` (KIND = primitive | robot | intent_scorer); the first match on the
+// file `pg_<KIND>_<NAME>.so` (KIND = primitive | robot | intent_scorer |
+// segmenter); the first match on the
 // path wins.
 //
 // Every instance returned by create_*() keeps its shared object loaded for as long as it lives.
@@ -65,6 +66,8 @@ class PRIMGRASP_EXPORT PluginRegistry {
                                                      const nlohmann::json& config) const;
   std::shared_ptr<IntentScorer> create_intent_scorer(const std::string& name,
                                                      const nlohmann::json& config) const;
+  std::shared_ptr<Segmenter> create_segmenter(const std::string& name,
+                                              const nlohmann::json& config) const;
 
   // Loads one file and checks its descriptor: entry point present, ABI version, a known kind,
   // a valid name and the factory of its kind. Throws PluginError naming the file and versions.

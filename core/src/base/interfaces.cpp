@@ -4,6 +4,7 @@
 #include "primgrasp/intent_scorer.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
+#include "primgrasp/segmenter.h"
 
 namespace primgrasp {
 
@@ -11,6 +12,7 @@ Primitive::~Primitive() = default;
 GraspStrategy::~GraspStrategy() = default;
 RobotAdapter::~RobotAdapter() = default;
 IntentScorer::~IntentScorer() = default;
+Segmenter::~Segmenter() = default;
 
 FitResult Primitive::fit(const Cluster& cluster, const FitContext& context) const {
   FitResult result;

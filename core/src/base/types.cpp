@@ -56,6 +56,8 @@ const char* to_string(PluginKind kind) {
       return "robot";
     case PluginKind::kIntentScorer:
       return "intent_scorer";
+    case PluginKind::kSegmenter:
+      return "segmenter";
   }
   return "unknown";
 }

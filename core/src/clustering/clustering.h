@@ -1,5 +1,5 @@
-// Clustering stage (Sec. III): the points above the support plane inside the workspace box,
-// grouped by Euclidean cluster extraction.
+// Clustering stage (Sec. III): the points above the support plane inside the workspace box, the
+// input of the segmenter plugin (primgrasp/segmenter.h) that groups them into objects.
 #pragma once
 
 #include <vector>
@@ -22,14 +22,5 @@ std::vector<int> workspace_points(const PointCloud& cloud, const Eigen::Matrix4d
 void workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_base,
                       const SupportPlane& plane, const WorkspaceOptions& workspace,
                       std::vector<int>& out);
-
-// Euclidean clusters of cloud[candidates] (pcl::EuclideanClusterExtraction), each a sorted
-// list of input indices; ordered by decreasing size (ties: in the order of their first
-// candidate). Into `clusters` (each entry's vector reused), or returned.
-void euclidean_clusters(const PointCloud& cloud, const std::vector<int>& candidates,
-                        const ClusteringOptions& options, std::vector<std::vector<int>>& clusters);
-std::vector<std::vector<int>> euclidean_clusters(const PointCloud& cloud,
-                                                 const std::vector<int>& candidates,
-                                                 const ClusteringOptions& options);
 
 }  // namespace primgrasp::internal

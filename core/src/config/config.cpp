@@ -161,6 +161,7 @@ void apply_core(const json& j, DeploymentConfig& c) {
   c.selection.fit_margin = se["fit_margin"].get<double>();
   c.primitives = j["primitives"].get<std::vector<std::string>>();
   c.robot = j["robot"].get<std::string>();
+  c.segmenter = j["segmenter"].get<std::string>();
 }
 
 // Plugin names as written (before validation), to tell plugin subtrees from unknown keys.
@@ -268,6 +269,9 @@ DeploymentConfig load(const YAML::Node& doc, const std::string& source,
   std::vector<std::string> plugin_names = names_in(child(root, "primitives"), defaults.primitives);
   const std::vector<std::string> robot = names_in(child(root, "robot"), {defaults.robot});
   plugin_names.insert(plugin_names.end(), robot.begin(), robot.end());
+  const std::vector<std::string> segmenter =
+      names_in(child(root, "segmenter"), {defaults.segmenter});
+  plugin_names.insert(plugin_names.end(), segmenter.begin(), segmenter.end());
 
   // Split the top level: core keys are checked by the core schema, plugin subtrees by theirs.
   const json& schema = core_schema();
@@ -321,10 +325,17 @@ DeploymentConfig load(const YAML::Node& doc, const std::string& source,
     }
   };
   for (const std::string& p : c.primitives) load_plugin(PluginKind::kPrimitive, p, "primitives");
+  if (c.plugin_configs.count(c.segmenter)) {
+    fail("segmenter",
+         "expected a name different from every primitive's (each names a config subtree), got " +
+             c.segmenter,
+         nearest(root, {"segmenter"}), source);
+  }
+  load_plugin(PluginKind::kSegmenter, c.segmenter, "segmenter");
   if (c.plugin_configs.count(c.robot)) {
     fail("robot",
-         "expected a name different from every primitive's (each names a config subtree)"
-         ", got " +
+         "expected a name different from every primitive's and the segmenter's (each names a "
+         "config subtree), got " +
              c.robot,
          nearest(root, {"robot"}), source);
   }
@@ -456,6 +467,7 @@ std::string default_config_yaml(PluginRegistry& registry) {
   };
   for (const json& p : core["primitives"]) plugin(PluginKind::kPrimitive, p.get<std::string>());
   plugin(PluginKind::kRobotAdapter, core["robot"].get<std::string>());
+  plugin(PluginKind::kSegmenter, core["segmenter"].get<std::string>());
   return out.str();
 }
 

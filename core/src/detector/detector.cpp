@@ -15,6 +15,7 @@
 #include "primgrasp/primitive.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
+#include "primgrasp/segmenter.h"
 #include "primgrasp/thread_scratch.h"
 #include "detector/detection_log.h"
 #include "detector/provenance.h"
@@ -68,6 +69,7 @@ struct Detector::Impl {
   std::vector<std::pair<std::string, Band>> bands;     // same order
   std::vector<std::string> fit_stage;                  // same order: "fit_" + type
   std::shared_ptr<RobotAdapter> robot;
+  std::shared_ptr<Segmenter> segmenter;
   std::shared_ptr<const Provenance> provenance;  // given to every Detection
 
   // The candidates of selection.method compare: the band's primitive, then those whose bands
@@ -273,6 +275,8 @@ Detector::Detector(const DeploymentConfig& config, const PluginRegistry& registr
   }
   if (!impl_->bands.empty()) internal::check_bands(impl_->bands);  // Table I: a tiling of [0, 1]
   impl_->robot = registry.create_robot_adapter(config.robot, plugin_config(config, config.robot));
+  impl_->segmenter =
+      registry.create_segmenter(config.segmenter, plugin_config(config, config.segmenter));
   impl_->provenance = internal::describe(config, registry, *impl_->robot);
 }
 
@@ -312,7 +316,7 @@ class Detector::Impl::FrameRun {
   }
 
   Detection run() {
-    internal::segment_prefix(cloud_, im_.config, fs_.prefix);
+    internal::segment_prefix(cloud_, im_.config, *im_.segmenter, fs_.prefix);
     start_clusters();
     start_objects();
     read_schedule();

@@ -18,6 +18,7 @@
 #include "primgrasp/intent_scorer.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
+#include "primgrasp/segmenter.h"
 
 namespace primgrasp {
 namespace {
@@ -37,7 +38,7 @@ bool valid_name(const char* name) {
 
 bool known_kind(PluginKind kind) {
   return kind == PluginKind::kPrimitive || kind == PluginKind::kRobotAdapter ||
-         kind == PluginKind::kIntentScorer;
+         kind == PluginKind::kIntentScorer || kind == PluginKind::kSegmenter;
 }
 
 std::string file_name(PluginKind kind, const std::string& name) {
@@ -55,8 +56,8 @@ bool parse_file_name(const fs::path& file, Expected* out) {
   if (base.size() < 3 || base.compare(base.size() - 3, 3, ".so") != 0) return false;
   const std::string stem = base.substr(0, base.size() - 3);
   // intent_scorer before anything shorter that could be its prefix.
-  for (PluginKind kind :
-       {PluginKind::kIntentScorer, PluginKind::kPrimitive, PluginKind::kRobotAdapter}) {
+  for (PluginKind kind : {PluginKind::kIntentScorer, PluginKind::kPrimitive,
+                          PluginKind::kRobotAdapter, PluginKind::kSegmenter}) {
     const std::string prefix = std::string("pg_") + to_string(kind) + "_";
     if (stem.size() > prefix.size() && stem.compare(0, prefix.size(), prefix) == 0) {
       out->kind = kind;
@@ -82,7 +83,7 @@ PluginInfo check_descriptor(const PluginDescriptor* d, const std::string& where,
   }
   if (!known_kind(d->kind)) {
     refuse(where, "unknown plugin kind " + std::to_string(static_cast<std::uint32_t>(d->kind)) +
-                      ", expected 1 (primitive), 2 (robot) or 3 (intent_scorer)");
+                      ", expected 1 (primitive), 2 (robot), 3 (intent_scorer) or 4 (segmenter)");
   }
   const char* kind = to_string(d->kind);
   if (expected != nullptr && d->kind != expected->kind) {
@@ -112,6 +113,10 @@ PluginInfo check_descriptor(const PluginDescriptor* d, const std::string& where,
     case PluginKind::kIntentScorer:
       has_factory = d->make_intent_scorer != nullptr;
       factory_name = "make_intent_scorer";
+      break;
+    case PluginKind::kSegmenter:
+      has_factory = d->make_segmenter != nullptr;
+      factory_name = "make_segmenter";
       break;
   }
   if (!has_factory) {
@@ -150,7 +155,7 @@ Loaded load_file(const fs::path& path) {
   const std::string where = "plugin file " + file;
   Expected expected;
   if (!parse_file_name(path, &expected)) {
-    refuse(where, "file name is not pg_<primitive|robot|intent_scorer>_<name>.so");
+    refuse(where, "file name is not pg_<primitive|robot|intent_scorer|segmenter>_<name>.so");
   }
   Loaded out;
   try {
@@ -373,6 +378,12 @@ std::shared_ptr<IntentScorer> PluginRegistry::create_intent_scorer(
     const std::string& name, const nlohmann::json& config) const {
   const Loaded& p = impl_->find(PluginKind::kIntentScorer, name, search_path());
   return create<IntentScorer>(p, p.descriptor->make_intent_scorer, name, config);
+}
+
+std::shared_ptr<Segmenter> PluginRegistry::create_segmenter(const std::string& name,
+                                                            const nlohmann::json& config) const {
+  const Loaded& p = impl_->find(PluginKind::kSegmenter, name, search_path());
+  return create<Segmenter>(p, p.descriptor->make_segmenter, name, config);
 }
 
 PluginInfo PluginRegistry::inspect(const std::string& file) {

@@ -39,9 +39,69 @@ void validate(const PointCloud& cloud) {
   }
 }
 
+// The segmenter's clusters of `candidates` into `clusters`; its exceptions become PluginError.
+void run_segmenter(const Segmenter& segmenter, const SegmenterInput& input,
+                   std::vector<std::vector<int>>& clusters) {
+  try {
+    segmenter.segment(input, clusters);
+  } catch (const std::exception& e) {
+    throw PluginError("segmenter plugin '" + segmenter.name() + "' failed: " + e.what());
+  } catch (...) {
+    throw PluginError("segmenter plugin '" + segmenter.name() + "' threw a non-standard exception");
+  }
+}
+
 }  // namespace
 
-void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config, ScenePrefix& out) {
+void finish_clusters(std::size_t num_points, const std::vector<int>& candidates,
+                     const ClusteringOptions& options, const std::string& segmenter,
+                     std::vector<std::vector<int>>& clusters, std::vector<std::vector<int>>& kept) {
+  struct Scratch {
+    std::vector<unsigned char> state;  // per point: 0 not a candidate, 1 free, 2 taken
+    std::vector<std::size_t> order;    // the kept clusters by rank
+  };
+  std::vector<unsigned char>& state = thread_scratch<Scratch>().state;
+  state.assign(num_points, 0);
+  for (int i : candidates) state[static_cast<std::size_t>(i)] = 1;
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    for (int i : clusters[c]) {
+      const bool inside = i >= 0 && static_cast<std::size_t>(i) < num_points;
+      if (inside && state[static_cast<std::size_t>(i)] == 1) {
+        state[static_cast<std::size_t>(i)] = 2;
+        continue;
+      }
+      throw PluginError("segmenter plugin '" + segmenter + "': cluster " + std::to_string(c) +
+                        " holds index " + std::to_string(i) +
+                        (inside && state[static_cast<std::size_t>(i)] == 2
+                             ? ", which is in an earlier cluster too"
+                             : ", which is not a candidate point") +
+                        " (primgrasp/segmenter.h)");
+    }
+  }
+  // The kept clusters ranked by size (ties: lowest index first), then copied into `kept` by
+  // rank: both lists keep their buffers, so a frame like the last one allocates nothing.
+  std::vector<std::size_t>& order = thread_scratch<Scratch>().order;
+  order.clear();
+  for (std::size_t c = 0; c < clusters.size(); ++c) {
+    std::vector<int>& v = clusters[c];
+    const long size = static_cast<long>(v.size());
+    if (size < options.min_points || size > options.max_points) continue;
+    if (!std::is_sorted(v.begin(), v.end())) std::sort(v.begin(), v.end());
+    order.push_back(c);
+  }
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    const std::vector<int>&va = clusters[a], &vb = clusters[b];
+    return va.size() > vb.size() || (va.size() == vb.size() && va.front() < vb.front());
+  });
+  kept.resize(order.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    const std::vector<int>& c = clusters[order[r]];
+    kept[r].assign(c.begin(), c.end());
+  }
+}
+
+void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config,
+                    const Segmenter& segmenter, ScenePrefix& out) {
   out.scene = SceneSegmentation{};  // what the last frame left (its parts moved to the output)
   SceneSegmentation& s = out.scene;
   auto t0 = Clock::now();
@@ -72,13 +132,18 @@ void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config, Sce
   };
   std::vector<int>& candidates = thread_scratch<WorkspaceScratch>().candidates;
   workspace_points(cloud, s.camera_to_base, s.support_plane, config.workspace, candidates);
-  euclidean_clusters(cloud, candidates, config.clustering, out.raw);
+  const SegmenterInput input{cloud, candidates, s.support_plane, s.camera_to_base,
+                             config.clustering.tolerance};
+  run_segmenter(segmenter, input, out.segmented);
+  finish_clusters(cloud.size(), candidates, config.clustering, segmenter.name(), out.segmented,
+                  out.raw);
   s.timings.push_back({"clustering", ms_since(t0)});
 }
 
-ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config) {
+ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config,
+                           const Segmenter& segmenter) {
   ScenePrefix out;
-  segment_prefix(cloud, config, out);
+  segment_prefix(cloud, config, segmenter, out);
   return out;
 }
 
@@ -166,8 +231,9 @@ SceneSegmentation finish_segmentation(ScenePrefix&& prefix, std::vector<Cluster>
   return s;
 }
 
-SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig& config) {
-  ScenePrefix prefix = segment_prefix(cloud, config);
+SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig& config,
+                                const Segmenter& segmenter) {
+  ScenePrefix prefix = segment_prefix(cloud, config, segmenter);
   const std::size_t n = prefix.raw.size();
   std::vector<Cluster> filtered(n);
   std::vector<double> ms_outliers(n, 0.0), ms_smoothing(n, 0.0);

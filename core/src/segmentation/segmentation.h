@@ -10,6 +10,7 @@
 
 #include "primgrasp/cloud.h"
 #include "primgrasp/config.h"
+#include "primgrasp/segmenter.h"
 #include "primgrasp/types.h"
 
 namespace primgrasp::internal {
@@ -24,20 +25,35 @@ struct SceneSegmentation {
 };
 
 // Throws InputError: empty cloud, no finite point, an infinite coordinate (name the index),
-// or no support plane when config.support_plane.requirement == kRequired.
+// or no support plane when config.support_plane.requirement == kRequired; PluginError when the
+// segmenter throws or breaks the rules of primgrasp/segmenter.h.
 // = segment_prefix, filter_raw_cluster per raw cluster (on config.threads threads), then
 // finish_segmentation; the detector chains the same parts with its own per-cluster work.
-SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig& config);
+SceneSegmentation segment_scene(const PointCloud& cloud, const DeploymentConfig& config,
+                                const Segmenter& segmenter);
 
-// The serial part: validation, support plane, frame, workspace points and clustering. `scene`
-// has everything but the clusters; timings "validate" .. "clustering". Throws as segment_scene.
+// The serial part: validation, support plane, frame, workspace points and the segmenter's
+// clusters (checked, size-filtered and ordered by finish_clusters). `scene` has everything but
+// the clusters; timings "validate" .. "clustering". Throws as segment_scene.
 struct ScenePrefix {
   SceneSegmentation scene;
-  std::vector<std::vector<int>> raw;  // the clusters' input indices, before filtering
+  std::vector<std::vector<int>> raw;        // the clusters' input indices, before filtering
+  std::vector<std::vector<int>> segmented;  // the segmenter's output, its buffers kept
 };
 // Into `out` (its raw clusters' vectors reused; the scene made anew), or returned.
-void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config, ScenePrefix& out);
-ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config);
+void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config,
+                    const Segmenter& segmenter, ScenePrefix& out);
+ScenePrefix segment_prefix(const PointCloud& cloud, const DeploymentConfig& config,
+                           const Segmenter& segmenter);
+
+// What the core does with a segmenter's output `clusters` (primgrasp/segmenter.h): throws
+// PluginError naming `segmenter` when an index is not one of `candidates` or is in two
+// clusters; then copies the clusters inside [options.min_points, options.max_points] into `kept`
+// (resized to them), sorts each one's indices and orders them by size, largest first (ties:
+// lowest index first). `num_points`: the cloud's size.
+void finish_clusters(std::size_t num_points, const std::vector<int>& candidates,
+                     const ClusteringOptions& options, const std::string& segmenter,
+                     std::vector<std::vector<int>>& clusters, std::vector<std::vector<int>>& kept);
 
 // Raw cluster k in the base frame after outlier removal and MLS (id unset; may be empty), and
 // the two stages' wall times. Independent per k: safe to call for different k concurrently.

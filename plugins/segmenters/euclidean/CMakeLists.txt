@@ -1,0 +1,3 @@
+primgrasp_add_plugin(segmenter euclidean
+  SOURCES euclidean.cpp
+  ENTRY entry.cpp)
