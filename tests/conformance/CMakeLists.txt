@@ -14,6 +14,18 @@ foreach(variant none nan_pose non_orthonormal left_handed far_grasps omega nonde
   list(APPEND pg_broken_targets ${target})
 endforeach()
 
+# Broken segmenters (broken/broken_segmenter.cpp), pg_segmenter_broken_<variant>.so.
+foreach(variant none throws not_candidate twice merges nondeterministic)
+  string(TOUPPER ${variant} upper)
+  set(target pg_conformance_broken_segmenter_${variant})
+  add_library(${target} MODULE broken/broken_segmenter.cpp)
+  target_compile_definitions(${target} PRIVATE BROKEN_${upper} BROKEN_NAME="broken_${variant}")
+  target_link_libraries(${target} PRIVATE primgrasp_core)
+  set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME pg_segmenter_broken_${variant}
+    LIBRARY_OUTPUT_DIRECTORY ${pg_broken_dir})
+  list(APPEND pg_broken_segmenters ${target})
+endforeach()
+
 set(pg_real_plugins pg_primitive_sphere pg_primitive_cylinder pg_primitive_box pg_robot_mico
   pg_robot_parallel_gripper)
 
@@ -27,6 +39,15 @@ primgrasp_add_test(test_kit_catches SOURCES test_kit_catches.cpp
   LIBS primgrasp_conformance LABELS conformance)
 target_compile_definitions(test_kit_catches PRIVATE PG_BROKEN_DIR="${pg_broken_dir}")
 add_dependencies(test_kit_catches pg_robot_parallel_gripper ${pg_broken_targets})
+
+# The segmenter kit on the in-tree segmenters and on the broken ones; the detector's checks of a
+# segmenter's output.
+primgrasp_add_test(test_segmenter_kit SOURCES test_segmenter_kit.cpp
+  LIBS primgrasp_conformance pg_segmenter_euclidean_impl pg_segmenter_lccp_impl LABELS conformance)
+target_compile_definitions(test_segmenter_kit PRIVATE PG_BROKEN_DIR="${pg_broken_dir}")
+add_dependencies(test_segmenter_kit pg_segmenter_euclidean pg_segmenter_lccp
+  pg_primitive_sphere pg_primitive_cylinder pg_primitive_box pg_robot_parallel_gripper
+  ${pg_broken_segmenters})
 
 # ---- out of tree: install, build docs/examples/ellipsoid against the prefix, run it ----------
 # Needs the whole project built (cmake --install installs every target).

@@ -1,0 +1,197 @@
+// The lccp segmenter (lccp.h): Euclidean components, then supervoxels joined by local convexity
+// within each, then small segments joined to their neighbours (merge.h). PCL's templates stay
+// in this file.
+#include "lccp.h"
+
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <pcl/point_types.h>
+#include <pcl/segmentation/lccp_segmentation.h>
+#include <pcl/segmentation/supervoxel_clustering.h>
+
+#include "common/plugin_config.h"
+#include "merge.h"
+#include "primgrasp/error.h"
+#include "primgrasp/euclidean_components.h"
+#include "primgrasp/plugin_descriptor.h"
+#include "primgrasp/thread_scratch.h"
+
+namespace primgrasp {
+namespace {
+
+const char* const kSchema = R"json({
+  "$schema": "http://json-schema.org/draft-07/schema#",
+  "title": "lccp",
+  "description": "Separates touching objects: within each Euclidean component (clustering.tolerance), supervoxels joined across convex edges (PCL SupervoxelClustering + LCCPSegmentation); segments of fewer than min_segment_points points join the neighbour they touch most.",
+  "type": "object",
+  "additionalProperties": false,
+  "properties": {
+    "voxel_resolution": {"type": "number", "exclusiveMinimum": 0, "default": 0.0075,
+      "description": "Side of the supervoxels' voxels, m (scaled with depth: the camera is at the origin, z forward)"},
+    "seed_resolution": {"type": "number", "exclusiveMinimum": 0, "default": 0.03,
+      "description": "Spacing of the supervoxel seeds, m; above voxel_resolution"},
+    "normal_importance": {"type": "number", "minimum": 0, "default": 4.0,
+      "description": "Weight of the normal difference in the supervoxels' distance"},
+    "spatial_importance": {"type": "number", "minimum": 0, "default": 1.0,
+      "description": "Weight of the spatial distance in the supervoxels' distance"},
+    "color_importance": {"type": "number", "minimum": 0, "default": 0.0,
+      "description": "Weight of the colour difference in the supervoxels' distance (0: colour unused)"},
+    "concavity_tolerance": {"type": "number", "minimum": 0, "maximum": 90, "default": 20.0,
+      "description": "A concave edge between two supervoxels whose normals differ by less than this still joins them, degrees"},
+    "smoothness_threshold": {"type": "number", "minimum": 0, "default": 0.1,
+      "description": "LCCP's smoothness check: adjacent supervoxels whose planes step apart by more than this (relative) do not join"},
+    "extended_convexity": {"type": "boolean", "default": true,
+      "description": "An edge counts as convex only when the supervoxels' common neighbours agree (LCCP's k-factor 1)"},
+    "min_segment_points": {"type": "integer", "minimum": 1, "default": 1500,
+      "description": "Segments with fewer points join the neighbouring segment they touch most (a mug's handle, a box's edge)"},
+    "contact_radius": {"type": "number", "exclusiveMinimum": 0, "default": 0.01,
+      "description": "Points of two segments closer than this touch, m"}
+  }
+})json";
+
+struct Params {
+  float voxel = 0.0075f, seed = 0.03f;
+  float normal = 4.0f, spatial = 1.0f, color = 0.0f;
+  float concavity = 20.0f, smoothness = 0.1f;
+  bool extended = true;
+  int min_segment = 1500;
+  double contact = 0.01;
+};
+
+using PointT = pcl::PointXYZRGBA;
+
+// Kept per thread across frames.
+struct LccpScratch {
+  std::vector<float> xyz;
+  EuclideanComponents components;
+  std::vector<std::vector<int>> members;  // per component: its candidates' positions
+  std::vector<int> component, segment;
+};
+
+class LccpSegmenter final : public Segmenter {
+ public:
+  explicit LccpSegmenter(const Params& p) : p_(p) {}
+  const std::string& name() const override { return name_; }
+
+  void segment(const SegmenterInput& in, std::vector<std::vector<int>>& clusters) const override {
+    clusters.clear();
+    if (in.candidates.empty()) return;
+    LccpScratch& s = thread_scratch<LccpScratch>();
+    components(in, s);
+    const std::vector<std::uint32_t> label = convex_segments(in);
+    for (const std::vector<int>& member : s.members) {
+      s.component.clear();
+      // Too small to hold two segments of min_segment_points: one object, or noise.
+      if (member.size() < 2 * static_cast<std::size_t>(p_.min_segment)) {
+        clusters.emplace_back();
+        for (int k : member) clusters.back().push_back(in.candidates[static_cast<std::size_t>(k)]);
+        continue;
+      }
+      s.segment.clear();
+      for (int k : member) {
+        s.component.push_back(in.candidates[static_cast<std::size_t>(k)]);
+        const std::uint32_t l = label[static_cast<std::size_t>(k)];
+        s.segment.push_back(l == 0 ? -1 : static_cast<int>(l));
+      }
+      lccp::merge_segments(in.cloud, s.component, s.segment, p_.contact, p_.min_segment, clusters);
+    }
+  }
+
+ private:
+  // Euclidean components of the candidates, as positions into in.candidates.
+  void components(const SegmenterInput& in, LccpScratch& s) const {
+    const std::size_t n = in.candidates.size();
+    s.xyz.resize(3 * n);
+    for (std::size_t k = 0; k < n; ++k) {
+      Eigen::Map<Eigen::Vector3f>(s.xyz.data() + 3 * k) =
+          in.cloud.points[static_cast<std::size_t>(in.candidates[k])];
+    }
+    const int count = s.components.compute(s.xyz.data(), n, 3, in.tolerance);
+    s.members.resize(static_cast<std::size_t>(count));
+    for (std::vector<int>& m : s.members) m.clear();
+    for (std::size_t k = 0; k < n; ++k) {
+      s.members[static_cast<std::size_t>(s.components.labels()[k])].push_back(static_cast<int>(k));
+    }
+  }
+
+  // Per candidate: its LCCP segment (> 0), or 0 when the supervoxels left it out.
+  std::vector<std::uint32_t> convex_segments(const SegmenterInput& in) const {
+    const std::size_t n = in.candidates.size();
+    pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
+    cloud->resize(n);
+    const bool colour = in.cloud.rgb.size() == in.cloud.size();
+    for (std::size_t k = 0; k < n; ++k) {
+      const std::size_t i = static_cast<std::size_t>(in.candidates[k]);
+      PointT& q = (*cloud)[k];
+      q.getVector3fMap() = in.cloud.points[i];
+      const std::uint32_t rgb = colour ? in.cloud.rgb[i] : 0x808080u;
+      q.r = static_cast<std::uint8_t>(rgb >> 16);
+      q.g = static_cast<std::uint8_t>(rgb >> 8);
+      q.b = static_cast<std::uint8_t>(rgb);
+      q.a = 255;
+    }
+    pcl::SupervoxelClustering<PointT> sv(p_.voxel, p_.seed);
+    sv.setUseSingleCameraTransform(true);
+    sv.setInputCloud(cloud);
+    sv.setColorImportance(p_.color);
+    sv.setSpatialImportance(p_.spatial);
+    sv.setNormalImportance(p_.normal);
+    std::map<std::uint32_t, pcl::Supervoxel<PointT>::Ptr> supervoxels;
+    sv.extract(supervoxels);
+    std::multimap<std::uint32_t, std::uint32_t> adjacency;
+    sv.getSupervoxelAdjacency(adjacency);
+    pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = sv.getLabeledCloud();
+    pcl::LCCPSegmentation<PointT> lccp;
+    lccp.setConcavityToleranceThreshold(p_.concavity);
+    lccp.setSanityCheck(false);
+    lccp.setSmoothnessCheck(true, p_.voxel, p_.seed, p_.smoothness);
+    lccp.setKFactor(p_.extended ? 1 : 0);
+    lccp.setMinSegmentSize(0);
+    lccp.setInputSupervoxels(supervoxels, adjacency);
+    lccp.segment();
+    lccp.relabelCloud(*labelled);
+    std::vector<std::uint32_t> out(n, 0);
+    for (std::size_t k = 0; k < n && k < labelled->size(); ++k) out[k] = (*labelled)[k].label;
+    return out;
+  }
+
+  std::string name_ = "lccp";
+  Params p_;
+};
+
+}  // namespace
+
+const char* lccp_segmenter_schema() {
+  return kSchema;
+}
+
+std::unique_ptr<Segmenter> make_lccp_segmenter(const nlohmann::json& config) {
+  const nlohmann::json c = plugin_support::with_schema_defaults(config, kSchema);
+  Params p;
+  p.voxel = c.at("voxel_resolution").get<float>();
+  p.seed = c.at("seed_resolution").get<float>();
+  if (!(p.seed > p.voxel)) {
+    throw ConfigError("`lccp.seed_resolution`: expected a number > voxel_resolution (" +
+                      std::to_string(p.voxel) + "), got " + std::to_string(p.seed));
+  }
+  p.normal = c.at("normal_importance").get<float>();
+  p.spatial = c.at("spatial_importance").get<float>();
+  p.color = c.at("color_importance").get<float>();
+  p.concavity = c.at("concavity_tolerance").get<float>();
+  p.smoothness = c.at("smoothness_threshold").get<float>();
+  p.extended = c.at("extended_convexity").get<bool>();
+  p.min_segment = c.at("min_segment_points").get<int>();
+  p.contact = c.at("contact_radius").get<double>();
+  return std::make_unique<LccpSegmenter>(p);
+}
+
+const PluginDescriptor* lccp_segmenter_descriptor() {
+  static const PluginDescriptor d =
+      make_plugin_descriptor("lccp", "1.0.0", kSchema, &make_lccp_segmenter);
+  return &d;
+}
+
+}  // namespace primgrasp

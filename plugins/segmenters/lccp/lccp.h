@@ -1,0 +1,22 @@
+// lccp.h -- a segmenter that separates touching objects: within each Euclidean component of the
+// candidates (clustering.tolerance), PCL's supervoxels (SupervoxelClustering) are joined by
+// local convexity (LCCPSegmentation, Stein et al., CVPR 2014), and segments of fewer than
+// min_segment_points points join the neighbour they touch most (docs/segmentation.md). A
+// component of fewer than 2 * min_segment_points points stays whole.
+#pragma once
+
+#include <memory>
+
+#include <nlohmann/json.hpp>
+
+#include "primgrasp/plugin.h"
+#include "primgrasp/segmenter.h"
+
+namespace primgrasp {
+
+const char* lccp_segmenter_schema();
+// Throws ConfigError naming `lccp.<key>` (seed_resolution must exceed voxel_resolution).
+std::unique_ptr<Segmenter> make_lccp_segmenter(const nlohmann::json& config);
+const PluginDescriptor* lccp_segmenter_descriptor();
+
+}  // namespace primgrasp
