@@ -340,10 +340,13 @@ std::string why_markdown(const BenchmarkRun& run, const std::vector<std::string>
 }
 
 std::string execution_markdown(const BenchmarkRun& run, const BenchmarkArgs& a) {
-  const std::string src = PRIMGRASP_SIM_SOURCE_DIR;
-  const std::string commit = command_output("git -C '" + src + "' rev-parse HEAD");
+  // The commit and state of the repository the report goes into (docs/ of the source tree);
+  // "unknown" outside a repository.
+  const std::string src = a.output;
+  const std::string commit = command_output("git -C '" + src + "' rev-parse HEAD 2>/dev/null");
   const bool dirty =
-      command_output("git -C '" + src + "' status --porcelain --untracked-files=no") != "unknown";
+      command_output("git -C '" + src + "' status --porcelain --untracked-files=no 2>/dev/null") !=
+      "unknown";
   utsname u{};
   uname(&u);
   std::vector<double> cpu;

@@ -10,6 +10,7 @@
 #include <Eigen/Eigenvalues>
 #include <yaml-cpp/yaml.h>
 
+#include "eval.h"
 #include "primgrasp/error.h"
 #include "sim.h"
 
@@ -323,7 +324,7 @@ MassTable load_mass_table(const std::string& path) {
 }
 
 std::string default_mass_table_path() {
-  return PRIMGRASP_SIM_MASSES;
+  return eval::installed_data_dir() + "/sim/masses.yaml";
 }
 
 const MassTable::Entry* MassTable::find(const std::string& name) const {

@@ -53,9 +53,9 @@ struct SimScene {
   std::vector<SimObject> objects;
 };
 
-// Masses by catalogue name (hosts/sim/masses.yaml): a YCB object's published mass or a
-// material density for an analytic object. `names[k]` names object k of the truth ("" for
-// none: the default density of its type).
+// Masses by catalogue name (hosts/sim/masses.yaml, installed as share/primgrasp/sim/masses.yaml): a
+// YCB object's published mass or a material density for an analytic object. `names[k]` names object
+// k of the truth ("" for none: the default density of its type).
 struct MassTable {
   struct Entry {
     double mass = 0.0;     // kg; 0: use density

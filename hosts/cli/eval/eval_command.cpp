@@ -38,6 +38,7 @@ CLI::App* forwarded(CLI::App* eval, const char* name, const char* what) {
   cmd->set_help_flag();
   cmd->allow_extras();
   cmd->prefix_command();
+  cmd->fallthrough(false);  // its options are primgrasp_sim's, not the top level's
   return cmd;
 }
 
