@@ -263,24 +263,22 @@ void load_gripper_file(const std::string& file, const YAML::Node& root, const st
   c.gripper_file = file;
 }
 
-DeploymentConfig load(const YAML::Node& doc, const std::string& source,
-                      const std::filesystem::path& base_dir, PluginRegistry& registry) {
-  YAML::Node root = doc;
-  if (!root.IsDefined() || root.IsNull()) root.reset(YAML::Node(YAML::NodeType::Map));
-  if (!root.IsMap()) {
-    throw ConfigError("`(top level)`: expected a mapping of config keys, at " +
-                      config::location(root, source));
-  }
+// The names of the plugins the document configures: each names a subtree of its settings.
+std::vector<std::string> configured_plugin_names(const YAML::Node& root) {
   const DeploymentConfig defaults;
-  std::vector<std::string> plugin_names = names_in(child(root, "primitives"), defaults.primitives);
-  const std::vector<std::string> robot = names_in(child(root, "robot"), {defaults.robot});
-  plugin_names.insert(plugin_names.end(), robot.begin(), robot.end());
-  const std::vector<std::string> segmenter =
-      names_in(child(root, "segmenter"), {defaults.segmenter});
-  plugin_names.insert(plugin_names.end(), segmenter.begin(), segmenter.end());
+  std::vector<std::string> names = names_in(child(root, "primitives"), defaults.primitives);
+  for (const char* key : {"robot", "segmenter"}) {
+    const std::string fallback = key == std::string("robot") ? defaults.robot : defaults.segmenter;
+    const std::vector<std::string> more = names_in(child(root, key), {fallback});
+    names.insert(names.end(), more.begin(), more.end());
+  }
+  return names;
+}
 
-  // Split the top level: core keys are checked by the core schema, plugin subtrees by theirs.
-  const json& schema = core_schema();
+// The top level's core keys, checked by the core schema; a key that is neither a core key nor
+// a configured plugin's subtree is refused.
+YAML::Node core_keys(const YAML::Node& root, const std::vector<std::string>& plugin_names,
+                     const json& schema, const std::string& source) {
   YAML::Node core(YAML::NodeType::Map);
   for (auto it = root.begin(); it != root.end(); ++it) {
     const std::string key = it->first.IsScalar() ? it->first.Scalar() : "";
@@ -298,46 +296,101 @@ DeploymentConfig load(const YAML::Node& doc, const std::string& source,
                         config::location(it->first, source));
     }
   }
-  DeploymentConfig c;
-  c.source = source;
-  apply_core(config::validate_yaml(core, schema, source), c);
-  cross_check(c, root, source);
+  return core;
+}
 
-  // Earlier entries are searched first; add_search_path() prepends, so add in reverse.
+// Earlier entries are searched first; add_search_path() prepends, so add in reverse.
+void add_plugin_paths(const DeploymentConfig& c, const std::filesystem::path& base_dir,
+                      PluginRegistry& registry) {
   for (auto it = c.plugin_paths.rbegin(); it != c.plugin_paths.rend(); ++it) {
     std::filesystem::path p(*it);
     if (p.is_relative()) p = base_dir / p;
     registry.add_search_path(p.lexically_normal().string());
   }
+}
 
-  auto load_plugin = [&](PluginKind kind, const std::string& name, const char* listed_in) {
+// Finds each configured plugin and validates its subtree against the plugin's own schema.
+class PluginSubtrees {
+ public:
+  PluginSubtrees(const YAML::Node& root, const std::string& source, PluginRegistry& registry,
+                 DeploymentConfig& c)
+      : root_(root), source_(source), registry_(registry), c_(c) {}
+
+  void load(PluginKind kind, const std::string& name, const char* listed_in) {
     PluginInfo info;
     try {
-      info = registry.find(kind, name);
+      info = registry_.find(kind, name);
     } catch (const PluginError& e) {
-      const YAML::Node listed = child(root, listed_in);
+      const YAML::Node listed = child(root_, listed_in);
       throw PluginError(std::string(e.what()) + " (listed in `" + listed_in + "` " +
-                        (listed.IsDefined() ? "at " + config::location(listed, source)
+                        (listed.IsDefined() ? "at " + config::location(listed, source_)
                                             : std::string("by default")) +
                         ")");
     }
-    const json plugin_schema =
+    const json schema =
         config::parse_schema_text(info.config_schema, "plugin `" + name + "` (" + info.file + ")");
-    YAML::Node subtree = child(root, name);
-    if (!subtree.IsDefined() || subtree.IsNull()) {
-      c.plugin_configs[name] = config::validate_json(json::object(), plugin_schema, source, name);
-    } else {
-      c.plugin_configs[name] = config::validate_yaml(subtree, plugin_schema, source, name);
+    YAML::Node subtree = child(root_, name);
+    c_.plugin_configs[name] = (!subtree.IsDefined() || subtree.IsNull())
+                                  ? config::validate_json(json::object(), schema, source_, name)
+                                  : config::validate_yaml(subtree, schema, source_, name);
+  }
+
+  // `robot` names a robot plugin, or else a shipped gripper file (docs/robots.md).
+  void robot() {
+    const std::string gripper = find_gripper_file(registry_, c_.robot);
+    if (gripper.empty()) {
+      try {
+        load(PluginKind::kRobotAdapter, c_.robot, "robot");
+      } catch (const PluginError& e) {
+        std::string dirs;
+        for (const auto& d : gripper_dirs(registry_)) {
+          dirs += (dirs.empty() ? "" : ", ") + d.string();
+        }
+        throw PluginError(std::string(e.what()) + "; nor is there a gripper file " + c_.robot +
+                          ".yaml in: " + dirs);
+      }
+      return;
     }
-  };
-  for (const std::string& p : c.primitives) load_plugin(PluginKind::kPrimitive, p, "primitives");
+    try {
+      (void)registry_.find(PluginKind::kRobotAdapter, c_.robot);
+      load(PluginKind::kRobotAdapter, c_.robot, "robot");  // a plugin shadows a file
+    } catch (const PluginError&) {
+      load_gripper_file(gripper, root_, source_, registry_, c_);
+    }
+  }
+
+ private:
+  const YAML::Node& root_;
+  const std::string& source_;
+  PluginRegistry& registry_;
+  DeploymentConfig& c_;
+};
+
+DeploymentConfig load(const YAML::Node& doc, const std::string& source,
+                      const std::filesystem::path& base_dir, PluginRegistry& registry) {
+  YAML::Node root = doc;
+  if (!root.IsDefined() || root.IsNull()) root.reset(YAML::Node(YAML::NodeType::Map));
+  if (!root.IsMap()) {
+    throw ConfigError("`(top level)`: expected a mapping of config keys, at " +
+                      config::location(root, source));
+  }
+  const json& schema = core_schema();
+  const YAML::Node core = core_keys(root, configured_plugin_names(root), schema, source);
+  DeploymentConfig c;
+  c.source = source;
+  apply_core(config::validate_yaml(core, schema, source), c);
+  cross_check(c, root, source);
+  add_plugin_paths(c, base_dir, registry);
+
+  PluginSubtrees plugins(root, source, registry, c);
+  for (const std::string& p : c.primitives) plugins.load(PluginKind::kPrimitive, p, "primitives");
   if (c.plugin_configs.count(c.segmenter)) {
     fail("segmenter",
          "expected a name different from every primitive's (each names a config subtree), got " +
              c.segmenter,
          nearest(root, {"segmenter"}), source);
   }
-  load_plugin(PluginKind::kSegmenter, c.segmenter, "segmenter");
+  plugins.load(PluginKind::kSegmenter, c.segmenter, "segmenter");
   if (c.plugin_configs.count(c.robot)) {
     fail("robot",
          "expected a name different from every primitive's and the segmenter's (each names a "
@@ -345,25 +398,7 @@ DeploymentConfig load(const YAML::Node& doc, const std::string& source,
              c.robot,
          nearest(root, {"robot"}), source);
   }
-  // `robot` names a robot plugin, or else a shipped gripper file (docs/robots.md).
-  const std::string gripper = find_gripper_file(registry, c.robot);
-  if (gripper.empty()) {
-    try {
-      load_plugin(PluginKind::kRobotAdapter, c.robot, "robot");
-    } catch (const PluginError& e) {
-      std::string dirs;
-      for (const auto& d : gripper_dirs(registry)) dirs += (dirs.empty() ? "" : ", ") + d.string();
-      throw PluginError(std::string(e.what()) + "; nor is there a gripper file " + c.robot +
-                        ".yaml in: " + dirs);
-    }
-  } else {
-    try {
-      (void)registry.find(PluginKind::kRobotAdapter, c.robot);
-      load_plugin(PluginKind::kRobotAdapter, c.robot, "robot");  // a plugin shadows a file
-    } catch (const PluginError&) {
-      load_gripper_file(gripper, root, source, registry, c);
-    }
-  }
+  plugins.robot();
   return c;
 }
 
