@@ -37,6 +37,13 @@ Catalogue load_catalogue(const std::string& path);
 // running executable, so that a moved install keeps working. The build tree has the same layout
 // (build/share/primgrasp beside build/bin and build/tests).
 std::string installed_data_dir();
+// The commit of the git repository that holds `dir` ("unknown" outside one) and whether its
+// tracked files have uncommitted changes: what a generated report records about its tree.
+struct RepositoryState {
+  std::string commit;
+  bool dirty = false;
+};
+RepositoryState repository_state(const std::string& dir);
 // Default paths, overridable on the command line: the catalogue installed with the CLI
 // (DATADIR/primgrasp/eval/catalogue.yaml), and the data directory the mesh and scene paths are
 // relative to: $PRIMGRASP_DATA_DIR, else DATADIR/primgrasp/data (in the build tree a link to
