@@ -5,7 +5,7 @@ add_library(pg_eval STATIC
 target_include_directories(pg_eval PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}
   PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_link_libraries(pg_eval PUBLIC primgrasp_core pg_stage_config pg_stage_io Threads::Threads
-  PRIVATE pg::pcl pg_viewer)
+  PRIVATE pg_viewer)
 # No source-tree path goes into the binary: the catalogue is found relative to the executable,
 # at DATADIR/primgrasp/eval/ (eval.h), in the install and in the build tree alike.
 file(RELATIVE_PATH pg_data_relative ${CMAKE_INSTALL_FULL_BINDIR}

@@ -7,14 +7,14 @@
 #include <regex>
 #include <set>
 
-#include <pcl/kdtree/kdtree_flann.h>
-#include <pcl/point_types.h>
+#include <vector>
 
 #include "eval.h"
 #include "primgrasp/config.h"
 #include "primgrasp/detector.h"
 #include "primgrasp/error.h"
 #include "primgrasp/io.h"
+#include "primgrasp/point_grid.h"
 #include "primgrasp/registry.h"
 
 namespace primgrasp::eval {
@@ -62,24 +62,23 @@ std::map<int, std::vector<int>> labelled_objects(const PointCloud& cloud) {
 // such objects are touching (stacked ones included) and one Euclidean clustering cluster.
 bool touches_another(const PointCloud& cloud, const std::vector<int>& object,
                      const std::map<int, std::vector<int>>& all, int id, double tolerance) {
-  pcl::PointCloud<pcl::PointXYZ>::Ptr others(new pcl::PointCloud<pcl::PointXYZ>);
+  std::vector<float> others;  // x y z of every other labelled object's points
   for (const auto& [other_id, indices] : all) {
     if (other_id == id) continue;
     for (int i : indices) {
       const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
-      others->push_back(pcl::PointXYZ(p.x(), p.y(), p.z()));
+      others.insert(others.end(), {p.x(), p.y(), p.z()});
     }
   }
-  if (others->empty()) return false;
-  pcl::KdTreeFLANN<pcl::PointXYZ> tree;
-  tree.setInputCloud(others);
-  std::vector<int> k(1);
-  std::vector<float> d2(1);
+  if (others.empty()) return false;
+  PointGrid grid;
+  grid.build(others.data(), others.size() / 3, 3, tolerance);
   const float limit = static_cast<float>(tolerance * tolerance);
   for (int i : object) {
-    const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
-    if (tree.nearestKSearch(pcl::PointXYZ(p.x(), p.y(), p.z()), 1, k, d2) > 0 && d2[0] < limit)
-      return true;
+    bool near = false;
+    grid.for_each_within(cloud.points[static_cast<std::size_t>(i)], tolerance,
+                         [&](int, float d2) { return !(near = d2 < limit); });
+    if (near) return true;
   }
   return false;
 }
