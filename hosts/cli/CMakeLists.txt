@@ -5,7 +5,8 @@ target_link_libraries(pg_cli_output PUBLIC primgrasp_core)
 
 add_subdirectory(intent)  # `primgrasp intent` (pg_cli_intent)
 add_subdirectory(eval)    # `primgrasp eval` (pg_eval)
-add_executable(primgrasp main.cpp commands.cpp view_command.cpp eval/eval_command.cpp)
+add_executable(primgrasp main.cpp commands.cpp detect_command.cpp view_command.cpp
+  eval/eval_command.cpp)
 target_link_libraries(primgrasp PRIVATE primgrasp_core CLI11::CLI11 pg_cli_intent pg_eval
   pg_cli_output pg_viewer)
 install(TARGETS primgrasp RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -25,10 +25,6 @@ namespace {
 
 bool g_quiet = false;
 
-DeploymentConfig config_or_default(const std::string& file, PluginRegistry& registry) {
-  return file.empty() ? default_config(registry) : load_config(file, registry);
-}
-
 std::string truth_path_for(const std::string& pcd) {
   const std::string ext = ".pcd";
   if (pcd.size() > ext.size() && pcd.compare(pcd.size() - ext.size(), ext.size(), ext) == 0) {
@@ -48,28 +44,6 @@ std::string fmt(double v, int precision = 3) {
 
 void set_quiet(bool quiet) {
   g_quiet = quiet;
-}
-
-int run_detect(const DetectArgs& args) {
-  PluginRegistry registry;
-  const DeploymentConfig config = config_or_default(args.config, registry);
-  const Detector detector(config, registry);
-  // Opened (and checked) before the work, so that a bad --output fails fast.
-  std::unique_ptr<OutputFile> out;
-  if (!args.output.empty()) out = std::make_unique<OutputFile>(args.output);
-  const PointCloud cloud = load_cloud(args.input);
-  const Detection detection = detector.detect(cloud, args.input);
-  DetectionJsonOptions options;
-  options.indices = args.indices;
-  options.embed_config = args.embed_config;
-  const std::string text = detection_json_text(detection, options);
-  if (out) {
-    out->write(text);
-    out->commit();
-  } else {
-    write_stdout(text);
-  }
-  return kExitOk;
 }
 
 int run_plugins(const PluginsArgs& args) {

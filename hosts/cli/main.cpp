@@ -58,10 +58,19 @@ int main(int argc, char** argv) {
   DetectArgs detect;
   CLI::App* detect_cmd =
       app.add_subcommand("detect", "detect objects, primitives and grasps in a cloud");
-  detect_cmd->add_option("input", detect.input, "PCD or PLY file, a pipe, or - for standard input")
-      ->required();
+  detect_cmd->add_option("input", detect.inputs,
+                         "PCD or PLY files, directories of them, a pipe, or - for standard input");
+  detect_cmd->add_option("--list", detect.list,
+                         "a file naming one input per line (- for standard input)");
   detect_cmd->add_option("--config", detect.config, "deployment YAML (default: built-in defaults)");
-  detect_cmd->add_option("--output", detect.output, "write the JSON here (default: stdout)");
+  detect_cmd->add_option("--output", detect.output,
+                         "write the JSON here (default: stdout); with several inputs the "
+                         "directory for one INPUT_STEM.json each");
+  detect_cmd->parse_complete_callback([&detect] {
+    if (detect.inputs.empty() && detect.list.empty()) {
+      throw CLI::RequiredError("input (or --list)");
+    }
+  });
   detect_cmd->add_flag("--indices", detect.indices,
                        "include each object's indices into the input cloud");
   detect_cmd->add_flag("--embed-config", detect.embed_config,
@@ -126,7 +135,7 @@ int main(int argc, char** argv) {
                               : primgrasp::LogLevel::kWarning);
   set_quiet(quiet);
   try {
-    if (*detect_cmd) return run_detect(detect);
+    if (*detect_cmd) return run_detect(detect, quiet);
     if (*plugins_cmd) return run_plugins(plugins);
     if (*synth_cmd) return run_synth(synth);
     if (*check_cmd) return run_config_check(config_file);
@@ -138,6 +147,9 @@ int main(int argc, char** argv) {
     }
     if (intent.parsed()) return intent.run();
     if (eval.selected()) return eval.run();
+  } catch (const CliUsageError& e) {
+    std::cerr << "primgrasp: " << e.what() << " (see " << help_command(app) << ")\n";
+    return kExitUsage;
   } catch (const primgrasp::ConfigError& e) {
     std::cerr << "primgrasp: config error: " << e.what() << "\n";
     return kExitUsage;

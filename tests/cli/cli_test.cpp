@@ -590,3 +590,130 @@ TEST_F(CliTest, RobotSwitchChangesSideTopToPinch) {
   EXPECT_EQ(kinds_with("mico"), (std::vector<std::string>{"side", "top"}));
   EXPECT_EQ(kinds_with("franka_hand"), (std::vector<std::string>{"pinch"}));
 }
+
+// ---- several inputs: one detector, one DIR/STEM.json per input ------------------------------
+
+class CliBatchTest : public CliTest {
+ protected:
+  void SetUp() override {
+    CliTest::SetUp();
+    for (const char* rel : {"scenes/gpd/krylon.pcd", "scenes/pcl/milk_color.pcd"}) {
+      if (!fs::exists(data(rel))) GTEST_SKIP() << "shared data missing: " << data(rel);
+    }
+    fs::create_directories(dir_ / "in");
+    fs::create_directories(dir_ / "out");
+    fs::copy_file(data("scenes/gpd/krylon.pcd"), dir_ / "in" / "a.pcd");
+    fs::copy_file(data("scenes/pcl/milk_color.pcd"), dir_ / "in" / "b.pcd");
+  }
+
+  // The detection of one input alone (stdout), without its timings.
+  json single(const fs::path& input) const {
+    const RunResult r = run("detect '" + input.string() + "'");
+    EXPECT_EQ(r.code, 0) << r.err;
+    return without_timing(json::parse(r.out));
+  }
+
+  static json without_timing(json doc) {
+    doc.erase("timing_ms");
+    return doc;
+  }
+
+  std::vector<std::string> outputs() const {
+    std::vector<std::string> names;
+    for (const auto& e : fs::directory_iterator(dir_ / "out")) {
+      names.push_back(e.path().filename().string());
+    }
+    std::sort(names.begin(), names.end());
+    return names;
+  }
+
+  std::string in(const char* name) const { return "'" + (dir_ / "in" / name).string() + "'"; }
+  std::string out_dir() const { return " --output '" + (dir_ / "out").string() + "'"; }
+};
+
+// Each output is the input's own detection, as `detect` on it alone writes it; stderr has one
+// time line per frame and the batch's median.
+TEST_F(CliBatchTest, FilesGoToOneJsonEachAsDetectedAlone) {
+  const RunResult r = run("detect " + in("a.pcd") + " " + in("b.pcd") + out_dir());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  ASSERT_EQ(outputs(), (std::vector<std::string>{"a.json", "b.json"}));
+  for (const char* stem : {"a", "b"}) {
+    const json doc = json::parse(slurp(dir_ / "out" / (std::string(stem) + ".json")));
+    expect_schema_valid(doc);
+    EXPECT_TRUE(doc["timing_ms"]["total"].is_number());
+    EXPECT_EQ(without_timing(doc), single(dir_ / "in" / (std::string(stem) + ".pcd"))) << stem;
+  }
+  EXPECT_NE(r.err.find("a.pcd -> "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("b.pcd -> "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("2 inputs, 2 written, 0 failed; median per frame: load "), std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 3) << r.err;
+}
+
+// A directory stands for its .pcd and .ply files (by name, other files left alone); a list
+// names one input per line, on standard input with `--list -`.
+TEST_F(CliBatchTest, DirectoryAndListOnStandardInput) {
+  write("in/notes.txt", "not a cloud\n");
+  RunResult r = run("-q detect '" + (dir_ / "in").string() + "'" + out_dir());
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_TRUE(r.err.empty()) << r.err;
+  EXPECT_EQ(outputs(), (std::vector<std::string>{"a.json", "b.json"}));
+
+  fs::remove_all(dir_ / "out");
+  fs::create_directories(dir_ / "out");
+  const fs::path list = write("list.txt", "# inputs\n" + (dir_ / "in" / "b.pcd").string() + "\n\n" +
+                                              (dir_ / "in" / "a.pcd").string() + "\r\n");
+  r = primgrasp::cli_support::run_shell("'" + std::string(PRIMGRASP_CLI) + "' detect --list -" +
+                                            out_dir() + " < '" + list.string() + "'",
+                                        dir_);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(outputs(), (std::vector<std::string>{"a.json", "b.json"}));
+  EXPECT_LT(r.err.find("b.pcd -> "), r.err.find("a.pcd -> ")) << "list order: " << r.err;
+}
+
+// A failing input gets its one-line error and no file; the others are still written; the exit
+// code is the first failure's (3: input).
+TEST_F(CliBatchTest, AFailingInputLeavesNoOutputAndTheRestIsWritten) {
+  write("in/trunc.pcd", slurp(dir_ / "in" / "a.pcd").substr(0, 600));
+  const RunResult r = run("-q detect " + in("missing.pcd") + " " + in("a.pcd") + " " +
+                          in("trunc.pcd") + " " + in("b.pcd") + out_dir());
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_EQ(outputs(), (std::vector<std::string>{"a.json", "b.json"}));
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;
+  EXPECT_NE(r.err.find("primgrasp: input error: cannot read cloud '" +
+                       (dir_ / "in" / "missing.pcd").string()),
+            std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("trunc.pcd"), std::string::npos) << r.err;
+
+  // An output that cannot be written (a directory in the way): exit 1, the next input written.
+  fs::remove_all(dir_ / "out");
+  fs::create_directories(dir_ / "out" / "a.json");
+  const RunResult w = run("-q detect " + in("a.pcd") + " " + in("b.pcd") + out_dir());
+  EXPECT_EQ(w.code, 1) << w.err;
+  EXPECT_NE(w.err.find("primgrasp: output error: "), std::string::npos) << w.err;
+  EXPECT_TRUE(fs::is_directory(dir_ / "out" / "a.json"));
+  EXPECT_TRUE(fs::is_regular_file(dir_ / "out" / "b.json"));
+}
+
+// Arguments that cannot make a batch are usage errors (exit 2) before any work; an --output that
+// is not a directory is an output error (exit 1); an empty list an input error (exit 3).
+TEST_F(CliBatchTest, UsageErrorsComeBeforeAnyOutput) {
+  fs::copy_file(dir_ / "in" / "a.pcd", dir_ / "a.pcd");
+  const std::string same = "'" + (dir_ / "a.pcd").string() + "'";
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"detect " + in("a.pcd") + " " + in("b.pcd"), 2},       // no --output
+      {"detect " + in("a.pcd") + " " + same + out_dir(), 2},  // two a.json
+      {"detect " + in("a.pcd") + " -" + out_dir(), 2},        // stdin among several
+      {"detect" + out_dir(), 2},                              // no input at all
+      {"detect " + in("a.pcd") + " " + in("b.pcd") + " --output " + same, 1},  // a file
+      {"detect --list '" + write("empty.txt", "# none\n").string() + "'" + out_dir(), 3},
+  };
+  for (const auto& [args, code] : cases) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.code, code) << args << "\n" << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
+    EXPECT_TRUE(outputs().empty()) << args;
+  }
+}
