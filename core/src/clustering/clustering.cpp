@@ -17,6 +17,7 @@ void workspace_points(const PointCloud& cloud, const Eigen::Matrix4d& camera_to_
                       const SupportPlane& plane, const WorkspaceOptions& workspace,
                       std::vector<int>& out) {
   out.clear();
+  out.reserve(cloud.size());  // at its bound once: a first frame does not regrow it
   const Eigen::Matrix3d r = camera_to_base.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = camera_to_base.topRightCorner<3, 1>();
   for (std::size_t i = 0; i < cloud.size(); ++i) {

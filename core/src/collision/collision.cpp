@@ -166,6 +166,10 @@ void collision_scene(const PointCloud& cloud, const Detection& detection, double
   }
   scene.points.clear();
   scene.owner.clear();
+  // At their bound once (a first frame would otherwise regrow them a dozen times); capacity that
+  // no point uses is never touched, so it costs address space, not memory.
+  scene.points.reserve(cloud.size());
+  scene.owner.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (!cloud.points[i].allFinite()) continue;
     const Eigen::Vector3d p = R * cloud.points[i].cast<double>() + t;

@@ -79,7 +79,10 @@ PlaneExtent in_plane_extent(const PointCloud& cloud, const std::vector<int>& idx
 void select_within(const PointCloud& cloud, const std::vector<int>& from,
                    const Eigen::Vector4f& plane, float threshold, std::vector<int>* out,
                    Moments& m) {
-  if (out != nullptr) out->clear();
+  if (out != nullptr) {
+    out->clear();
+    out->reserve(from.size());  // once, at its bound: no regrowth on a first frame
+  }
   m = Moments{};
   for (int i : from) {
     const Eigen::Vector3f& p = cloud.points[static_cast<std::size_t>(i)];
@@ -270,6 +273,7 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud, const SupportPlan
   SupportPlaneResult r;
   PlaneScratch& s = thread_scratch<PlaneScratch>();
   s.finite.clear();
+  s.finite.reserve(cloud.size());  // untouched capacity costs no page until it is used
   for (std::size_t i = 0; i < cloud.size(); ++i) {
     if (cloud.points[i].allFinite()) s.finite.push_back(static_cast<int>(i));
   }
