@@ -11,6 +11,7 @@
 #include "view_command.h"
 #include "intent/intent_command.h"
 #include "eval/eval_command.h"
+#include "heap/heap.h"
 #include "primgrasp/error.h"
 #include "primgrasp/log.h"
 #include "primgrasp/provenance.h"
@@ -135,7 +136,10 @@ int main(int argc, char** argv) {
                               : primgrasp::LogLevel::kWarning);
   set_quiet(quiet);
   try {
-    if (*detect_cmd) return run_detect(detect, quiet);
+    if (*detect_cmd) {
+      prepare_heap();  // a first frame as fast as the next ones (heap.h)
+      return run_detect(detect, quiet);
+    }
     if (*plugins_cmd) return run_plugins(plugins);
     if (*synth_cmd) return run_synth(synth);
     if (*check_cmd) return run_config_check(config_file);
