@@ -17,7 +17,9 @@ add_executable(primgrasp_bench
   bench_pipeline.cpp
   bench_stages.cpp
   reference_pipeline.cpp
-  report.cpp)
+  process.cpp
+  report.cpp
+  report_process.cpp)
 # The public API through the shared core (Detector, io, synth, output, plugins), plus the
 # internal stage functions for the per-stage benchmarks: those are hidden in the shared core,
 # so the bench links its own copy of the stage archives it calls.
@@ -26,6 +28,11 @@ target_link_libraries(primgrasp_bench PRIVATE
   pg_stage_segmentation pg_stage_support_plane pg_stage_frame pg_stage_clustering
   pg_stage_filtering pg_stage_selection
   pg::pcl benchmark::benchmark)
+# The CLI's heap policy, for the first-frame figures with and without it.
+if(TARGET pg_cli_heap)
+  target_link_libraries(primgrasp_bench PRIVATE pg_cli_heap)
+  target_compile_definitions(primgrasp_bench PRIVATE PRIMGRASP_BENCH_HEAP_POLICY=1)
+endif()
 target_include_directories(primgrasp_bench PRIVATE ${PROJECT_SOURCE_DIR}/core/src)
 target_compile_definitions(primgrasp_bench PRIVATE
   PRIMGRASP_SHARED_DATA_DIR="${PROJECT_SOURCE_DIR}/../shared/data")
@@ -33,6 +40,10 @@ set_target_properties(primgrasp_bench PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJ
 # The detector loads the primitive and robot modules from the build tree.
 get_property(pg_bench_plugins GLOBAL PROPERTY PRIMGRASP_PLUGINS)
 add_dependencies(primgrasp_bench ${pg_bench_plugins})
+# The start-up and batch figures run the CLI from beside the bench binary.
+if(TARGET primgrasp)
+  add_dependencies(primgrasp_bench primgrasp)
+endif()
 
 # Smoke test so the harness cannot rot: a tiny filter, one iteration each, no assertion on time.
 # It fails when the binary crashes, a benchmark reports an error, or the summary is not printed.

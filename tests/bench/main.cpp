@@ -6,6 +6,7 @@
 //                   --bench-merge=A.json,B.json (earlier --benchmark_out files of this binary)]
 //   primgrasp_bench --bench-peak-memory=SCENE,VARIANT   (one fresh process per memory figure)
 //   primgrasp_bench --bench-detect-once=SCENE           (what callgrind profiles)
+//   primgrasp_bench --bench-first-frame=SCENE           (a fresh process's first frame)
 #include <unistd.h>
 
 #include <array>
@@ -28,6 +29,7 @@
 #include "alloc_counter.h"
 #include "bench_common.h"
 #include "primgrasp/error.h"
+#include "process.h"
 #include "reference_pipeline.h"
 #include "report.h"
 #include "scenes.h"
@@ -199,7 +201,7 @@ std::vector<PeakMemory> measure_memory(const std::string& only) {
 }  // namespace bench
 
 int main(int argc, char** argv) {
-  std::string report, profile, commit = "unknown", peak, once, memory_scenes, merge;
+  std::string report, profile, commit = "unknown", peak, once, memory_scenes, merge, first;
   std::string settings = "primgrasp_bench";
   std::vector<char*> rest{argv[0]};
   for (int i = 1; i < argc; ++i) {
@@ -214,7 +216,7 @@ int main(int argc, char** argv) {
       bench::set_smoke_mode(true);
     } else if (value("--bench-report", report) || value("--bench-profile", profile) ||
                value("--bench-commit", commit) || value("--bench-peak-memory", peak) ||
-               value("--bench-detect-once", once) ||
+               value("--bench-detect-once", once) || value("--bench-first-frame", first) ||
                value("--bench-memory-scenes", memory_scenes) || value("--bench-merge", merge)) {
       continue;
     } else {
@@ -225,6 +227,7 @@ int main(int argc, char** argv) {
   try {
     if (!peak.empty()) return bench::peak_memory_child(peak);
     if (!once.empty()) return bench::detect_once(once);
+    if (!first.empty()) return bench::first_frame_child(first);
     int n = static_cast<int>(rest.size());
     benchmark::Initialize(&n, rest.data());
     if (benchmark::ReportUnrecognizedArguments(n, rest.data())) return 2;
@@ -258,6 +261,7 @@ int main(int argc, char** argv) {
       in.commit = commit;
       in.run_settings = settings;
       in.memory = bench::measure_memory(memory_scenes);
+      in.process = bench::measure_processes(bench::self_exe());
       bench::write_report(records, in);
     }
     benchmark::Shutdown();

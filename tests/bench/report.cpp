@@ -415,6 +415,8 @@ void write_report(const std::vector<RunRecord>& records, const ReportInputs& in)
   md << "| evaluation accuracy unchanged | not measured by this harness (the evaluation suite's "
         "figures) | – |\n\n";
 
+  md << process_section(in.process, median_of(records, "e2e/primgrasp/mug"));
+
   // ---- side by side --------------------------------------------------------------------------
   md << "## End to end, side by side\n\n"
      << "Median CPU time per frame, ms (wall time in brackets). primgrasp: `Detector::detect` on "

@@ -8,6 +8,8 @@
 
 #include <benchmark/benchmark.h>
 
+#include "process.h"
+
 namespace bench {
 
 struct RunRecord {
@@ -56,7 +58,11 @@ struct ReportInputs {
   std::string commit;
   std::string run_settings;  // how the benchmark was invoked (for the record)
   std::vector<PeakMemory> memory;
+  ProcessFigures process;  // start-up, first frame, batch (process.h)
 };
+
+// The "Start-up, first frame and batch" section; `in_memory_mug` is e2e/primgrasp/mug or null.
+std::string process_section(const ProcessFigures& figures, const RunRecord* in_memory_mug);
 void write_report(const std::vector<RunRecord>& records, const ReportInputs& inputs);
 
 }  // namespace bench
