@@ -2,6 +2,7 @@
 
 #include <malloc.h>
 #include <sys/mman.h>
+#include <sys/resource.h>
 #include <unistd.h>
 
 #include <cstdint>
@@ -17,6 +18,9 @@ bool prepare_heap(std::size_t reserve_bytes) {
   // Blocks up to 32 MiB (glibc's upper bound) from the heap; freed memory is not given back.
   if (mallopt(M_MMAP_THRESHOLD, 32 << 20) == 0) return false;
   mallopt(M_TRIM_THRESHOLD, static_cast<int>(std::size_t{1} << 30));
+  // Under an address-space limit (ulimit -v) the reserve would count against it: none then.
+  rlimit as{};
+  if (getrlimit(RLIMIT_AS, &as) != 0 || as.rlim_cur != RLIM_INFINITY) return false;
   // One heap extension of the whole reserve: the next allocation that outgrows the heap's top
   // asks sbrk for it plus this pad.
   mallopt(M_TOP_PAD, static_cast<int>(reserve_bytes));

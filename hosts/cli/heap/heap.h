@@ -10,8 +10,9 @@ namespace primgrasp::cli {
 // and munmap each time; no trimming), and reserves `reserve_bytes` of heap at once, asked to be
 // backed by transparent huge pages where the kernel allows them (madvise mode). Address space,
 // not memory: pages are only resident once used. Call once, early, before any thread starts.
-// Does nothing under AddressSanitizer (which owns the allocator). Returns false if the heap could
-// not be reserved (the process works as before).
+// Does nothing under AddressSanitizer (which owns the allocator); reserves nothing under an
+// address-space limit (`ulimit -v`), which the reserve would count against. Returns false when
+// no reserve was made (the process works as before, without huge pages).
 bool prepare_heap(std::size_t reserve_bytes = std::size_t{256} << 20);
 
 }  // namespace primgrasp::cli
