@@ -66,31 +66,42 @@ std::vector<std::string> clouds_in(const std::string& dir) {
   return files;
 }
 
-// The paths of a list file (or "-": standard input), one per line; blank lines and lines
-// starting with '#' are skipped, trailing spaces and CR dropped.
-std::vector<std::string> read_list(const std::string& list) {
+// The whole list, at most kMaxListBytes: a regular file, or standard input for "-".
+std::string read_list_text(const std::string& list) {
   std::ifstream file;
   if (list != "-") {
-    file.open(list, std::ios::binary);
-    if (!file || fs::is_directory(list)) {
-      throw InputError("cannot read input list '" + list + "': not a readable file");
+    std::error_code ec;
+    if (!fs::is_regular_file(list, ec)) {
+      throw InputError("cannot read input list '" + list + "': not a regular file");
     }
+    file.open(list, std::ios::binary);
+    if (!file) throw InputError("cannot read input list '" + list + "'");
   }
   std::istream& in = list == "-" ? std::cin : file;
+  std::string text;
+  char chunk[1 << 16];
+  while (in.read(chunk, sizeof chunk) || in.gcount() > 0) {
+    text.append(chunk, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxListBytes) throw InputError("input list '" + list + "' is over 16 MiB");
+  }
+  if (in.bad()) throw InputError("cannot read input list '" + list + "'");
+  return text;
+}
+
+// The paths of a list (or "-": standard input), one per line; blank lines and lines starting
+// with '#' are skipped, trailing spaces and CR dropped.
+std::vector<std::string> read_list(const std::string& list) {
+  std::istringstream in(read_list_text(list));
   std::vector<std::string> paths;
   std::string line;
-  std::size_t bytes = 0, number = 0;
-  while (std::getline(in, line)) {
-    ++number;
-    bytes += line.size() + 1;
-    if (bytes > kMaxListBytes || line.size() > kMaxListLine) {
+  for (std::size_t number = 1; std::getline(in, line); ++number) {
+    if (line.size() > kMaxListLine) {
       throw InputError("input list '" + list + "' line " + std::to_string(number) +
-                       ": over the limits (16 MiB in all, 4096 bytes a line)");
+                       ": over 4096 bytes");
     }
     while (!line.empty() && std::isspace(static_cast<unsigned char>(line.back()))) line.pop_back();
     if (!line.empty() && line[0] != '#') paths.push_back(line);
   }
-  if (in.bad()) throw InputError("cannot read input list '" + list + "'");
   return paths;
 }
 

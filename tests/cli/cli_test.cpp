@@ -709,6 +709,7 @@ TEST_F(CliBatchTest, UsageErrorsComeBeforeAnyOutput) {
       {"detect" + out_dir(), 2},                              // no input at all
       {"detect " + in("a.pcd") + " " + in("b.pcd") + " --output " + same, 1},  // a file
       {"detect --list '" + write("empty.txt", "# none\n").string() + "'" + out_dir(), 3},
+      {"detect --list /dev/zero" + out_dir(), 3},  // not a regular file
   };
   for (const auto& [args, code] : cases) {
     const RunResult r = run(args);
@@ -716,4 +717,9 @@ TEST_F(CliBatchTest, UsageErrorsComeBeforeAnyOutput) {
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << "\n" << r.err;
     EXPECT_TRUE(outputs().empty()) << args;
   }
+  // A list on standard input is read up to 16 MiB, not until memory runs out.
+  const RunResult r = primgrasp::cli_support::run_shell(
+      "'" + std::string(PRIMGRASP_CLI) + "' detect --list -" + out_dir() + " < /dev/zero", dir_);
+  EXPECT_EQ(r.code, 3) << r.err;
+  EXPECT_NE(r.err.find("is over 16 MiB"), std::string::npos) << r.err;
 }
