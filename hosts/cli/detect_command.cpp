@@ -221,7 +221,8 @@ void report_batch(std::size_t inputs, const std::vector<FrameTime>& times) {
 
 int run_detect_batch(const DetectArgs& args, bool quiet) {
   if (args.output.empty()) {
-    throw CliUsageError("several inputs need --output DIR, the directory to write them into");
+    throw CliUsageError(
+        "several inputs, a directory or --list need --output DIR, the directory to write into");
   }
   std::vector<BatchItem> items = batch_items(args);
   name_outputs(items, args.output);
