@@ -252,9 +252,10 @@ std::vector<Case> cases() {
                  fs::resize_file(p, std::uintmax_t{1} << 30);
                  return "detect " + q(p) + " --output " + q(d / "out.json");
                }});
-  c.push_back({"DirectoryAsInput", 3, "cannot read cloud '.*': is a directory", [](const Dir& d) {
-                 return "detect " + q(d.path()) + " --output " + q(d / "out.json");
-               }});
+  // A directory is a batch of its clouds (docs/cli.md): one without any is an input error.
+  c.push_back(
+      {"DirectoryAsInput", 3, "input error: directory '.*' holds no .pcd or .ply file",
+       [](const Dir& d) { return "-q detect " + q(d.path()) + " --output " + q(d.path()); }});
   // ---- configs and scenes ------------------------------------------------------------------
   c.push_back(
       {"DirectoryAsConfig", 2, "config error: cannot read `.*`: is a directory", [](const Dir& d) {
