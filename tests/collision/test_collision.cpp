@@ -201,6 +201,35 @@ TEST(GraspOrder, EqualGraspsKeepTheStrategysOrder) {
   EXPECT_EQ(o.grasp_order, (std::vector<int>{0, 1, 2}));
 }
 
+// The scene as the check sees it: a point of a segmenter's cluster that no object holds (the
+// outlier removal dropped it) is noise, left out; a point of no cluster is an unsegmented
+// obstacle; points within min_height of the plane are the plane's.
+TEST(CollisionScene, ClusterPointsNoObjectHoldsAreLeftOutOthersStayUnsegmented) {
+  PointCloud cloud;
+  cloud.points = {{0.0f, 0.0f, 0.05f},
+                  {0.01f, 0.0f, 0.05f},
+                  {0.0f, 0.02f, 0.07f},
+                  {0.2f, 0.0f, 0.05f},
+                  {0.3f, 0.0f, 0.005f}};
+  cloud.width = 5;
+  Detection d;  // camera frame = base frame, the plane z = 0
+  d.support_plane.found = true;
+  d.support_plane.normal = Eigen::Vector3d::UnitZ();
+  DetectedObject o;
+  o.id = 0;
+  o.indices = {0, 1};
+  d.objects.push_back(o);
+  const std::vector<std::vector<int>> clusters{{0, 1, 2}};
+  CollisionScene with;
+  collision_scene(cloud, d, 0.008, with, &clusters);
+  EXPECT_EQ(with.owner, (std::vector<int>{0, 0, -1}));  // points 0, 1 and 3
+  ASSERT_EQ(with.points.size(), 3u);
+  EXPECT_NEAR(with.points[2].x(), 0.2, 1e-6);
+  CollisionScene without;
+  collision_scene(cloud, d, 0.008, without);
+  EXPECT_EQ(without.owner, (std::vector<int>{0, 0, -1, -1}));  // point 2 unsegmented too
+}
+
 // The detector on a rendered scene: a can beside a box.
 const char* const kScene = R"(seed: 3
 objects:
@@ -239,6 +268,46 @@ TEST(DetectorCollision, EveryGraspIsCheckedAndOrdered) {
   // The can's grasps close along X with the MICO's 13.6 cm opening: the box 2.7 cm beside
   // the can stands in a finger's way.
   EXPECT_GT(colliding, 0);
+}
+
+// The can's grasps close along X with the MICO's 13.6 cm opening, into the box beside it: each
+// stays colliding, and with the box (not only with noise or the plane).
+TEST(DetectorCollision, GraspsIntoTheNeighbourStayCollidingWithIt) {
+  const Detection d = detect_with("robot: mico\n");
+  ASSERT_EQ(d.objects.size(), 2u);
+  const bool can_first = d.objects[0].centroid.x() < d.objects[1].centroid.x();
+  const DetectedObject& can = d.objects[can_first ? 0 : 1];
+  const DetectedObject& box = d.objects[can_first ? 1 : 0];
+  ASSERT_FALSE(can.grasps.empty());
+  for (const Grasp& g : can.grasps) {
+    EXPECT_FALSE(g.collision.free) << g.label;
+    EXPECT_EQ(g.collision.objects, std::vector<int>{box.id}) << g.label;
+  }
+}
+
+// A 7 cm ball alone on the table (docs/cli.md's example scene): the ball's own noisy edge points,
+// which the outlier removal drops from its cluster, are not obstacles; nothing but the table
+// could stand in the hand's way, and the top grasp is free.
+TEST(DetectorCollision, ALoneBallsGraspsMeetNoScenePoints) {
+  const char* const ball = R"(seed: 2
+sensor: {width: 320, height: 240, fx: 262.5, fy: 262.5, cx: 159.5, cy: 119.5, noise: kinect}
+table: {size: [1.0, 0.8], center: [0, 0]}
+objects:
+  - {type: sphere, radius: 0.035, position: [0.0, 0.0]}
+)";
+  PluginRegistry registry;
+  const Detector detector(load_config_string("robot: mico\n", "deploy.yaml", registry), registry);
+  const Detection d = detector.detect(render_scene_string(ball, "ball").cloud);
+  ASSERT_EQ(d.objects.size(), 1u);
+  ASSERT_EQ(d.objects[0].grasps.size(), 2u);
+  for (const Grasp& g : d.objects[0].grasps) {
+    EXPECT_FALSE(g.collision.unsegmented) << g.label;
+    EXPECT_FALSE(g.collision.own_object) << g.label;
+    EXPECT_TRUE(g.collision.objects.empty()) << g.label;
+    if (g.kind == GraspKind::kTop) {
+      EXPECT_TRUE(g.collision.free);
+    }
+  }
 }
 
 TEST(DetectorCollision, DropLeavesOnlyFreeGraspsAndDisabledChecksNone) {

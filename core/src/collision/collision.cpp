@@ -138,10 +138,26 @@ void count_points(const PlacedHand& h, int object, const CollisionScene& scene, 
   }
 }
 
+constexpr int kNoOwner = -1;  // a scene point no object holds: unsegmented
+constexpr int kNoise = -2;    // a cluster's point the outlier removal dropped
+
+// Every point of `clusters` (when given) marked as noise; the objects' own points are then
+// given their owner over it.
+void mark_cluster_noise(const std::vector<std::vector<int>>* clusters, std::vector<int>& owner_of) {
+  if (clusters == nullptr) return;
+  for (const std::vector<int>& c : *clusters) {
+    for (int i : c) {
+      if (i >= 0 && static_cast<std::size_t>(i) < owner_of.size()) {
+        owner_of[static_cast<std::size_t>(i)] = kNoise;
+      }
+    }
+  }
+}
+
 }  // namespace
 
 void collision_scene(const PointCloud& cloud, const Detection& detection, double min_height,
-                     CollisionScene& scene) {
+                     CollisionScene& scene, const std::vector<std::vector<int>>* clusters) {
   const Eigen::Matrix3d R = detection.camera_to_base.topLeftCorner<3, 3>();
   const Eigen::Vector3d t = detection.camera_to_base.topRightCorner<3, 1>();
   const SupportPlane& sp = detection.support_plane;
@@ -154,7 +170,8 @@ void collision_scene(const PointCloud& cloud, const Detection& detection, double
     std::vector<int> of;  // per cloud index, kept from frame to frame
   };
   std::vector<int>& owner_of = thread_scratch<Owners>().of;
-  owner_of.assign(cloud.size(), -1);
+  owner_of.assign(cloud.size(), kNoOwner);
+  mark_cluster_noise(clusters, owner_of);
   scene.objects = 0;
   for (const DetectedObject& o : detection.objects) {
     scene.objects = std::max(scene.objects, o.id + 1);
@@ -171,7 +188,7 @@ void collision_scene(const PointCloud& cloud, const Detection& detection, double
   scene.points.reserve(cloud.size());
   scene.owner.reserve(cloud.size());
   for (std::size_t i = 0; i < cloud.size(); ++i) {
-    if (!cloud.points[i].allFinite()) continue;
+    if (!cloud.points[i].allFinite() || owner_of[i] == kNoise) continue;
     const Eigen::Vector3d p = R * cloud.points[i].cast<double>() + t;
     if (scene.plane && scene.normal.dot(p) + scene.offset <= min_height) continue;
     scene.points.push_back(p);
@@ -230,10 +247,11 @@ void order_grasps(DetectedObject& object) {
 }
 
 void check_collisions(const PointCloud& cloud, const CollisionOptions& options, double min_height,
-                      const RobotAdapter& robot, Detection& detection) {
+                      const RobotAdapter& robot, Detection& detection,
+                      const std::vector<std::vector<int>>* clusters) {
   if (options.enabled) {
     CollisionScene& scene = thread_scratch<CollisionScene>();
-    collision_scene(cloud, detection, min_height, scene);
+    collision_scene(cloud, detection, min_height, scene, clusters);
     const HandVolume hand = robot.hand_volume();
     for (DetectedObject& o : detection.objects) {
       for (Grasp& g : o.grasps) {

@@ -27,9 +27,13 @@ struct CollisionScene {
 };
 
 // Into `scene` (its buffers reused). `min_height`: points closer to the plane count as the
-// plane's (the workspace's lower bound, workspace.min.z).
+// plane's (the workspace's lower bound, workspace.min.z). `clusters`: the segmenter's clusters
+// before outlier removal (input indices); a point of one that no detected object holds is one the
+// outlier removal dropped as noise (fewer neighbours than outlier_removal asks), not an obstacle,
+// and is left out. Without them every point no object holds is kept (`unsegmented`).
 void collision_scene(const PointCloud& cloud, const Detection& detection, double min_height,
-                     CollisionScene& scene);
+                     CollisionScene& scene,
+                     const std::vector<std::vector<int>>* clusters = nullptr);
 
 // One grasp of object `object` (its id): the palm and finger boxes of `hand`, grown by
 // options.margin, swept along the approach from the grasp's pre_grasp to its pose. A box meets
@@ -48,8 +52,9 @@ GraspCollision check_grasp(const Grasp& grasp, int object, const HandVolume& han
 void order_grasps(DetectedObject& object);
 
 // Every grasp of the detection: its collision (when options.enabled), colliding grasps dropped
-// with Action::kDrop, then each object's grasp_order.
+// with Action::kDrop, then each object's grasp_order. `clusters` as for collision_scene.
 void check_collisions(const PointCloud& cloud, const CollisionOptions& options, double min_height,
-                      const RobotAdapter& robot, Detection& detection);
+                      const RobotAdapter& robot, Detection& detection,
+                      const std::vector<std::vector<int>>* clusters = nullptr);
 
 }  // namespace primgrasp::internal

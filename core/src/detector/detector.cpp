@@ -595,7 +595,7 @@ class Detector::Impl::FrameRun {
   void check_collisions() {
     const auto t0 = Clock::now();
     internal::check_collisions(cloud_, im_.config.collision, im_.config.workspace.min.z(),
-                               *im_.robot, detection_);
+                               *im_.robot, detection_, &fs_.prefix.raw);
     add_time(detection_.timing_ms, "collision", ms_since(t0));
   }
 
