@@ -1,5 +1,6 @@
 primgrasp_add_test(box_test SOURCES box_test.cpp
   LIBS pg_primitive_box_impl pg_robot_parallel_gripper_impl LABELS box unit)
+target_include_directories(box_test PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 # The hull against CGAL's: the one test unit that includes CGAL.
 primgrasp_add_test(box_hull_test SOURCES hull_test.cpp LIBS pg_primitive_box_impl CGAL::CGAL
   LABELS box unit)

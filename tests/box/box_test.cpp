@@ -15,6 +15,7 @@
 
 #include "box.h"
 #include "box_internal.h"
+#include "common/support_clearance.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
@@ -281,12 +282,16 @@ TEST_P(BoxViews, GraspsFollowTableIV) {
     double width = 0.0;
     for (int i = 0; i < 3; ++i) width += c.size[i] * std::abs(closing.dot(s.rotation.col(i)));
     EXPECT_NEAR(g.object_width, width, 6 * c.noise + 1e-3) << g.label;
-    // g_p is the centroid of a visible face, approached against its normal.
+    // g_p is the centroid of a visible face, approached against its normal; on a low box raised
+    // along z until the hand clears the table (docs/primitives.md, "Clear of the table").
     const Face* face = nullptr;
     for (const Face& f : s.faces)
       if (angle(-approach, f.normal) < 3.0 * kDeg) face = &f;
     ASSERT_NE(face, nullptr) << g.label << " approaches along no face normal";
-    EXPECT_LT((g.g_p - face->centroid).norm(), 0.01) << g.label;
+    Eigen::Vector3d off = g.g_p - face->centroid;
+    const double bottom = plugin_support::hand_bottom(robot_->hand_volume(), g.pose);
+    if (off.z() > 0.01 && std::abs(bottom - plugin_support::kSupportClearance) < 1e-6) off.z() = 0;
+    EXPECT_LT(off.norm(), 0.01) << g.label;
     if (g.kind == GraspKind::kTop) {
       ++tops;
       EXPECT_EQ(g.label, "top");

@@ -286,9 +286,9 @@ TEST(DetectorCollision, GraspsIntoTheNeighbourStayCollidingWithIt) {
 }
 
 // A 7 cm ball alone on the table (docs/cli.md's example scene): the ball's own noisy edge points,
-// which the outlier removal drops from its cluster, are not obstacles; nothing but the table
-// could stand in the hand's way, and the top grasp is free.
-TEST(DetectorCollision, ALoneBallsGraspsMeetNoScenePoints) {
+// which the outlier removal drops from its cluster, are not obstacles, and the side grasp rises
+// until the MICO's 8 cm palm clears the table (docs/primitives.md): both grasps are free.
+TEST(DetectorCollision, ALoneBallsGraspsAreFree) {
   const char* const ball = R"(seed: 2
 sensor: {width: 320, height: 240, fx: 262.5, fy: 262.5, cx: 159.5, cy: 119.5, noise: kinect}
 table: {size: [1.0, 0.8], center: [0, 0]}
@@ -304,9 +304,7 @@ objects:
     EXPECT_FALSE(g.collision.unsegmented) << g.label;
     EXPECT_FALSE(g.collision.own_object) << g.label;
     EXPECT_TRUE(g.collision.objects.empty()) << g.label;
-    if (g.kind == GraspKind::kTop) {
-      EXPECT_TRUE(g.collision.free);
-    }
+    EXPECT_TRUE(g.collision.free) << g.label;
   }
 }
 

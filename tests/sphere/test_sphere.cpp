@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include "common/support_clearance.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
@@ -159,7 +160,7 @@ TEST(SphereGrasps, FollowTableTwo) {
   const auto sphere = make_sphere(nlohmann::json::object());
   const auto robot = make_parallel_gripper(nlohmann::json::object());
   const double omega = robot->max_opening();
-  const Eigen::Vector3d c(0.12, -0.05, 0.036);
+  const Eigen::Vector3d c(0.12, -0.05, 0.10);  // high above the table: nothing to clear
   const double r = 0.036;
   const auto grasps = sphere->grasp_strategy().generate(model_of(c, r), Cluster{}, *robot).grasps;
   ASSERT_EQ(grasps.size(), 2u);
@@ -179,6 +180,31 @@ TEST(SphereGrasps, FollowTableTwo) {
     EXPECT_LT((R.transpose() * R - Eigen::Matrix3d::Identity()).norm(), 1e-9);
     EXPECT_NEAR(R.determinant(), 1.0, 1e-9);
   }
+}
+
+// On the table (z = 0) with an 8 cm tall palm (the MICO's): the side grasp of a 7 cm ball rises
+// until the palm clears the table by kSupportClearance, 1.7 cm, within s_r / 2; that of a 4 cm
+// ball would need 3.2 cm > 1 cm and stays at the equator. The 4 cm ball's top grasp stops its
+// fingertips above the table.
+TEST(SphereGrasps, ALowBallsGraspsRiseUntilTheHandClearsTheTable) {
+  const auto sphere = make_sphere(nlohmann::json::object());
+  const auto robot = make_parallel_gripper({{"palm_height", 0.08}});
+  const HandVolume hand = robot->hand_volume();
+  const auto big =
+      sphere->grasp_strategy().generate(model_of({0, 0, 0.035}, 0.035), Cluster{}, *robot);
+  ASSERT_EQ(big.grasps.size(), 2u);
+  EXPECT_NEAR(big.grasps[0].g_p.z(), 0.04 + plugin_support::kSupportClearance, 1e-9);
+  EXPECT_NEAR(big.grasps[0].g_p.y(), 0.035, 1e-12);
+  EXPECT_NEAR(plugin_support::hand_bottom(hand, big.grasps[0].pose),
+              plugin_support::kSupportClearance, 1e-9);
+  EXPECT_NEAR(big.grasps[1].g_p.z(), 0.07, 1e-12);  // its tips end 2.5 cm above the table
+  const auto small =
+      sphere->grasp_strategy().generate(model_of({0, 0, 0.02}, 0.02), Cluster{}, *robot);
+  ASSERT_EQ(small.grasps.size(), 2u);
+  EXPECT_NEAR(small.grasps[0].g_p.z(), 0.02, 1e-12);
+  EXPECT_NEAR(plugin_support::hand_bottom(hand, small.grasps[1].pose),
+              plugin_support::kSupportClearance, 1e-9);
+  EXPECT_GT(small.grasps[1].g_p.z(), 0.04);
 }
 
 TEST(SphereGrasps, TooWideForGripperStillReturnedButFlagged) {

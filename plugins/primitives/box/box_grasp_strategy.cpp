@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "box_internal.h"
+#include "common/support_clearance.h"
 #include "primgrasp/robot_adapter.h"
 #include "primgrasp/thread_scratch.h"
 
@@ -58,6 +59,13 @@ struct PlaneView {
   Eigen::Vector3d centroid, normal;
   double points;
 };
+
+// The box's top height: its highest point, or the top face's centroid without points.
+double highest(const Cluster& cluster, const PlaneView* top) {
+  double z = top != nullptr ? top->centroid.z() : -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : cluster.points) z = std::max(z, p.z());
+  return z;
+}
 
 // The model's directions, oriented box and fitted planes, as Table IV uses them.
 struct BoxView {
@@ -144,6 +152,8 @@ GraspSet BoxGraspStrategy::generate(const PrimitiveModel& model, const Cluster& 
     }
   }
 
+  const double support = plugin_support::support_height(cluster);
+  const double top_z = highest(cluster, top);
   auto emit = [&](const PlaneView& p, GraspKind kind, const std::string& label) {
     GraspRequest request;
     request.kind = kind;
@@ -156,7 +166,12 @@ GraspSet BoxGraspStrategy::generate(const PrimitiveModel& model, const Cluster& 
       return;
     }
     request.object_width = width_along(cluster, box.axes, box.extents, request.closing);
-    Grasp g = robot.make_grasp(request);
+    // Clear of the table (docs/primitives.md): a side grasp rises at most until the fingers'
+    // upper edge meets the box's top, a top grasp until its tips hold only 1 cm of the sides.
+    const double limit = kind == GraspKind::kSide
+                             ? plugin_support::side_raise_limit(robot, request, top_z)
+                             : plugin_support::top_raise_limit(robot, request);
+    Grasp g = plugin_support::clear_of_support(robot, request, support, limit);
     if (g.g_p.allFinite() && g.g1.allFinite() && g.g2.allFinite() && g.pose.allFinite()) {
       if (out.grasps.empty()) out.grasps.reserve(3);  // at most two sides and the top (Table IV)
       out.grasps.push_back(std::move(g));

@@ -6,6 +6,7 @@
 #include <utility>
 
 #include "common/plugin_config.h"
+#include "common/support_clearance.h"
 #include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin_descriptor.h"
 
@@ -74,9 +75,9 @@ const char* const kSchema = R"json({
 class CylinderStrategy final : public GraspStrategy {
  public:
   explicit CylinderStrategy(const CylinderOptions& options) : options_(options) {}
-  GraspSet generate(const PrimitiveModel& model, const Cluster& /*cluster*/,
+  GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
                     const RobotAdapter& robot) const override {
-    return cylinder_grasps(model, options_, robot);
+    return cylinder_grasps(model, options_, robot, plugin_support::support_height(cluster));
   }
 
  private:

@@ -94,9 +94,10 @@ bool bounded_count_keeps_ransac_decisions(const std::vector<Eigen::Vector3d>& po
 }  // namespace cylinder_detail
 
 // Table III for a model of fit_cylinder(), with the groups it does not make and why (every
-// group invalid_model when the model is unusable).
+// group invalid_model when the model is unusable). `support`: the table's height (base z, m)
+// that the grasps keep the hand clear of (docs/primitives.md, "Clear of the table").
 GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderOptions& options,
-                         const RobotAdapter& robot);
+                         const RobotAdapter& robot, double support = 0.0);
 
 // The plugin factory.
 std::unique_ptr<Primitive> make_cylinder(const nlohmann::json& config);

@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "common/support_clearance.h"
 #include "cylinder.h"
 #include "primgrasp/thread_scratch.h"
 
@@ -92,7 +93,7 @@ void upright_requests(const CylinderView& v, Requests& requests, GraspSet& out) 
 }  // namespace
 
 GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderOptions& options,
-                         const RobotAdapter& robot) {
+                         const RobotAdapter& robot, double support) {
   const Eigen::Vector3d axis = model.vec3("axis");
   const double upright_flag = model.scalar("upright");
   CylinderView v{axis,
@@ -143,8 +144,14 @@ GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderOptions& opt
   }
 
   out.grasps.reserve(requests.size());
+  const double top = upright ? v.c_c.z() + v.c_h / 2 : v.c_c.z() + v.c_r;
   for (const GraspRequest& r : requests) {
-    Grasp g = robot.make_grasp(r);
+    // Clear of the table (docs/primitives.md): a side grasp rises at most until the fingers'
+    // upper edge meets the top, a grasp from above until its tips hold only 1 cm of the side.
+    const double limit = r.kind == GraspKind::kSide
+                             ? plugin_support::side_raise_limit(robot, r, top)
+                             : plugin_support::top_raise_limit(robot, r);
+    Grasp g = plugin_support::clear_of_support(robot, r, support, limit);
     // A lateral cylinder wider than the gripper keeps its Top grasp, marked as not fitting.
     if (!upright && wide) g.fits_gripper = false;
     out.grasps.push_back(std::move(g));

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "common/plugin_config.h"
+#include "common/support_clearance.h"
 #include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/robot_adapter.h"
@@ -46,9 +47,13 @@ const char* const kSchema = R"json({
   }
 })json";
 
+// How far a side grasp's g_p may rise above the equator to keep the hand clear of the table, in
+// radii: sin(30 deg).
+constexpr double kSideRaise = 0.5;
+
 class SphereStrategy final : public GraspStrategy {
  public:
-  GraspSet generate(const PrimitiveModel& model, const Cluster& /*cluster*/,
+  GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
                     const RobotAdapter& robot) const override {
     GraspSet out;
     const std::vector<double>* c = model.find("center");
@@ -77,13 +82,18 @@ class SphereStrategy final : public GraspStrategy {
     side.approach = -y;
     side.closing = x;
     side.object_width = 2.0 * s_r;
-    out.grasps.push_back(robot.make_grasp(side));
     GraspRequest top = side;
     top.kind = GraspKind::kTop;
     top.label = "top";
     top.g_p = s_c + s_r * z;
     top.approach = -z;
-    out.grasps.push_back(robot.make_grasp(top));
+    // Clear of the table (docs/primitives.md): the side grasp rises at most s_r / 2 above the
+    // equator (the fingers then meet the ball within 30 deg of it), the top grasp until its tips
+    // hold only 1 cm of the ball.
+    const double support = plugin_support::support_height(cluster);
+    out.grasps.push_back(plugin_support::clear_of_support(robot, side, support, kSideRaise * s_r));
+    out.grasps.push_back(plugin_support::clear_of_support(
+        robot, top, support, plugin_support::top_raise_limit(robot, top)));
     return out;
   }
 };
