@@ -98,6 +98,12 @@ class PluginConfig {
     return static_cast<int>(v.get<long long>());
   }
 
+  bool boolean(std::string_view key) const {
+    const nlohmann::json& v = at(key);
+    if (!v.is_boolean()) fail(key, "true or false", v);
+    return v.get<bool>();
+  }
+
   // A Delta band [lo, hi] (Table I); lo < hi is a rule between its two values, checked here.
   Band band(std::string_view key = "band") const {
     const nlohmann::json& v = at(key);

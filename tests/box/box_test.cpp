@@ -414,6 +414,34 @@ const BoxCase kCases[] = {
 };
 INSTANTIATE_TEST_SUITE_P(PaperBoxes, BoxViews, ::testing::ValuesIn(kCases), case_name);
 
+// A flat box (gelatin, 3 cm tall) on the table: the default top grasp rises until the fingertips
+// clear the table (docs/primitives.md, "Clear of the table"); clear_support: false keeps Table
+// IV's g_p at the top face's centroid, with the tips below the table.
+TEST(BoxTableIV, ClearSupportOffKeepsTheTopFacesCentroid) {
+  const BoxCase c{"gelatin", {0.09, 0.07, 0.03}, 0, 0.0, 0.0005};
+  const Scene s = make_scene(c);
+  auto robot = make_parallel_gripper(nlohmann::json::object());
+  auto top_of = [&](const nlohmann::json& config) {
+    auto box = make_box(config);
+    const FitResult r = box->fit(s.cluster, {});
+    EXPECT_TRUE(r.status.ok()) << r.status.message;
+    for (const Grasp& g : box->grasp_strategy().generate(r.model, s.cluster, *robot).grasps) {
+      if (g.label == "top") return g;
+    }
+    ADD_FAILURE() << "no top grasp";
+    return Grasp{};
+  };
+  const Grasp paper = top_of({{"clear_support", false}});
+  const Grasp raised = top_of(nlohmann::json::object());
+  EXPECT_NEAR(paper.g_p.z(), 0.03, 0.003);
+  EXPECT_LT(plugin_support::hand_bottom(robot->hand_volume(), paper.pose), 0.0);
+  EXPECT_NEAR(plugin_support::hand_bottom(robot->hand_volume(), raised.pose),
+              plugin_support::kSupportClearance, 1e-6);
+  EXPECT_NEAR(raised.g_p.x(), paper.g_p.x(), 1e-9);  // only up
+  EXPECT_NEAR(raised.g_p.y(), paper.g_p.y(), 1e-9);
+  EXPECT_THROW(make_box({{"clear_support", "no"}}), ConfigError);
+}
+
 // The cereal box upright, 25 cm to the side: PCA gives v0 near its depth and v1 near its width
 // (within 15 degrees: the visible side face tilts them by 10, docs/primitives-box.md); Table IV
 // then puts a Side grasp on the seen side face (normal -X) and the Top grasp on the top face,

@@ -207,6 +207,26 @@ TEST(SphereGrasps, ALowBallsGraspsRiseUntilTheHandClearsTheTable) {
   EXPECT_GT(small.grasps[1].g_p.z(), 0.04);
 }
 
+// clear_support: false keeps Table II's positions on the same low ball (the paper's grasps); a
+// value that is not a boolean is a config error naming the key.
+TEST(SphereGrasps, ClearSupportOffKeepsTableTwosPositions) {
+  const auto sphere = make_sphere({{"clear_support", false}});
+  const auto robot = make_parallel_gripper({{"palm_height", 0.08}});
+  const auto set =
+      sphere->grasp_strategy().generate(model_of({0, 0, 0.035}, 0.035), Cluster{}, *robot);
+  ASSERT_EQ(set.grasps.size(), 2u);
+  EXPECT_NEAR(set.grasps[0].g_p.z(), 0.035, 1e-12);  // s_c + s_r y: the equator
+  EXPECT_NEAR(set.grasps[0].g_p.y(), 0.035, 1e-12);
+  EXPECT_NEAR(set.grasps[1].g_p.z(), 0.07, 1e-12);  // s_c + s_r z
+  EXPECT_LT(plugin_support::hand_bottom(robot->hand_volume(), set.grasps[0].pose), 0.0);
+  try {
+    make_sphere({{"clear_support", 1}});
+    FAIL() << "clear_support: 1 accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("sphere.clear_support"), std::string::npos) << e.what();
+  }
+}
+
 TEST(SphereGrasps, TooWideForGripperStillReturnedButFlagged) {
   const auto sphere = make_sphere(nlohmann::json::object());
   const auto robot = make_parallel_gripper(nlohmann::json::object());

@@ -55,7 +55,9 @@ constexpr const char* kSchema = R"json({
     "direction_tolerance_deg": {
       "description": "max angle between a plane normal and +-v1 (side) or +z (top), degrees",
       "type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 45, "default": 25
-    }
+    },
+    "clear_support": {"type": "boolean", "default": true,
+      "description": "raise the grasps until the hand clears the table (docs/primitives.md, Clear of the table); false: the grasp positions of Table IV exactly"}
   }
 })json";
 
@@ -72,6 +74,7 @@ box::BoxOptions parse_options(const nlohmann::json& config) {
   o.remaining_ratio = c.number("remaining_ratio");
   o.max_planes = c.integer("max_planes");
   o.direction_tolerance_deg = c.number("direction_tolerance_deg");
+  o.clear_support = c.boolean("clear_support");
   return o;
 }
 
@@ -85,7 +88,7 @@ Eigen::Vector3d canonical(Eigen::Vector3d v) {
 class BoxPrimitive final : public Primitive {
  public:
   explicit BoxPrimitive(const box::BoxOptions& options)
-      : options_(options), strategy_(options.direction_tolerance_deg) {}
+      : options_(options), strategy_(options.direction_tolerance_deg, options.clear_support) {}
 
   const std::string& type() const override { return type_; }
   Band band() const override { return options_.band; }

@@ -152,7 +152,8 @@ GraspSet BoxGraspStrategy::generate(const PrimitiveModel& model, const Cluster& 
     }
   }
 
-  const double support = plugin_support::support_height(cluster);
+  const double support = clear_support_ ? plugin_support::support_height(cluster)
+                                        : std::numeric_limits<double>::quiet_NaN();
   const double top_z = highest(cluster, top);
   auto emit = [&](const PlaneView& p, GraspKind kind, const std::string& label) {
     GraspRequest request;

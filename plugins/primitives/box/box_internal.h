@@ -24,6 +24,7 @@ struct BoxOptions {
   double remaining_ratio = 0.10;      // rho (Sec. IV-B-3): stop when fewer than rho*N remain
   int max_planes = 6;                 // a box has six faces
   double direction_tolerance_deg = 25.0;  // normal "along" v1 or z_hat
+  bool clear_support = true;              // grasps raised clear of the table (support_clearance.h)
 };
 
 struct Plane {
@@ -80,13 +81,15 @@ Status cgal_oriented_box(const std::vector<Eigen::Vector3d>& search,
 // Table IV.
 class BoxGraspStrategy final : public GraspStrategy {
  public:
-  explicit BoxGraspStrategy(double direction_tolerance_deg)
-      : tolerance_deg_(direction_tolerance_deg),
+  BoxGraspStrategy(double direction_tolerance_deg, bool clear_support)
+      : clear_support_(clear_support),
+        tolerance_deg_(direction_tolerance_deg),
         cos_tolerance_(std::cos(direction_tolerance_deg * M_PI / 180.0)) {}
   GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
                     const RobotAdapter& robot) const override;
 
  private:
+  bool clear_support_;
   double tolerance_deg_;
   double cos_tolerance_;
 };

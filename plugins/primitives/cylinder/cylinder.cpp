@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <limits>
 #include <utility>
 
 #include "common/plugin_config.h"
@@ -53,6 +54,8 @@ const char* const kSchema = R"json({
       "description": "a cylinder whose axis is at most this angle from Z is upright, else lateral, degrees"},
     "pinch_wall": {"type": "number", "exclusiveMinimum": 0, "default": 0.01,
       "description": "object width between the fingers of a pinch grasp (the rim), m"},
+    "clear_support": {"type": "boolean", "default": true,
+      "description": "raise the grasps until the hand clears the table (docs/primitives.md, Clear of the table); false: the grasp positions of Table III exactly"},
     "protrusion": {
       "type": "object",
       "additionalProperties": false,
@@ -77,7 +80,9 @@ class CylinderStrategy final : public GraspStrategy {
   explicit CylinderStrategy(const CylinderOptions& options) : options_(options) {}
   GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
                     const RobotAdapter& robot) const override {
-    return cylinder_grasps(model, options_, robot, plugin_support::support_height(cluster));
+    const double support = options_.clear_support ? plugin_support::support_height(cluster)
+                                                  : std::numeric_limits<double>::quiet_NaN();
+    return cylinder_grasps(model, options_, robot, support);
   }
 
  private:
@@ -162,6 +167,7 @@ CylinderOptions cylinder_options(const nlohmann::json& config) {
   o.normal_neighbors = c.integer("normal_neighbors");
   o.upright_max_tilt_deg = c.number("upright_max_tilt_deg");
   o.pinch_wall = c.number("pinch_wall");
+  o.clear_support = c.boolean("clear_support");
   o.protrusion.min_gap = c.number("protrusion.min_gap");
   o.protrusion.max_reach = c.number("protrusion.max_reach");
   c.require(o.protrusion.max_reach > o.protrusion.min_gap, "protrusion.max_reach",

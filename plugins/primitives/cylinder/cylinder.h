@@ -49,7 +49,8 @@ struct CylinderOptions {
   double min_arc_deg = 90.0;      // circumference the inliers must cover, degrees
   int normal_neighbors = 20;      // k of the normal estimation when the cluster has none
   double upright_max_tilt_deg = 45.0;
-  double pinch_wall = 0.01;  // object_width of a pinch grasp (the rim), m
+  double pinch_wall = 0.01;   // object_width of a pinch grasp (the rim), m
+  bool clear_support = true;  // grasps raised clear of the table (support_clearance.h)
   struct Protrusion {
     double min_gap = 0.005;           // m beyond the surface
     double max_reach = 0.06;          // m beyond the surface

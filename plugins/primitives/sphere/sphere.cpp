@@ -43,7 +43,9 @@ const char* const kSchema = R"json({
       "default": {}
     },
     "min_inlier_ratio": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.5,
-      "description": "fewest inliers of the refined sphere, as a fraction of the cluster"}
+      "description": "fewest inliers of the refined sphere, as a fraction of the cluster"},
+    "clear_support": {"type": "boolean", "default": true,
+      "description": "raise the grasps until the hand clears the table (docs/primitives.md, Clear of the table); false: the grasp positions of Table II exactly"}
   }
 })json";
 
@@ -53,6 +55,7 @@ constexpr double kSideRaise = 0.5;
 
 class SphereStrategy final : public GraspStrategy {
  public:
+  explicit SphereStrategy(bool clear_support) : clear_support_(clear_support) {}
   GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
                     const RobotAdapter& robot) const override {
     GraspSet out;
@@ -90,17 +93,21 @@ class SphereStrategy final : public GraspStrategy {
     // Clear of the table (docs/primitives.md): the side grasp rises at most s_r / 2 above the
     // equator (the fingers then meet the ball within 30 deg of it), the top grasp until its tips
     // hold only 1 cm of the ball.
-    const double support = plugin_support::support_height(cluster);
+    const double support = clear_support_ ? plugin_support::support_height(cluster) : kNaN;
     out.grasps.push_back(plugin_support::clear_of_support(robot, side, support, kSideRaise * s_r));
     out.grasps.push_back(plugin_support::clear_of_support(
         robot, top, support, plugin_support::top_raise_limit(robot, top)));
     return out;
   }
+
+ private:
+  bool clear_support_;
 };
 
 class Sphere final : public Primitive {
  public:
-  Sphere(Band band, sphere_detail::SphereFitOptions options) : band_(band), options_(options) {}
+  Sphere(Band band, sphere_detail::SphereFitOptions options, bool clear_support)
+      : band_(band), options_(options), strategy_(clear_support) {}
   const std::string& type() const override { return type_; }
   Band band() const override { return band_; }
   void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
@@ -148,7 +155,7 @@ std::unique_ptr<Primitive> make_sphere(const nlohmann::json& config) {
   o.max_iterations = c.integer("ransac.max_iterations");
   o.max_points = c.integer("ransac.max_points");
   o.min_inlier_ratio = c.number("min_inlier_ratio");
-  return std::make_unique<Sphere>(c.band(), o);
+  return std::make_unique<Sphere>(c.band(), o, c.boolean("clear_support"));
 }
 
 const PluginDescriptor* sphere_descriptor() {
