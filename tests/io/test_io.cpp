@@ -352,6 +352,52 @@ TEST(LoadCloud, FifoIsReadToItsEndAndAnEmptyOneIsRefused) {
   EXPECT_NE(expect_input_error(fifo).find("nothing to read"), std::string::npos);
 }
 
+// A FIFO's bytes get the same header checks as a file's, the message telling which it was.
+TEST(LoadCloud, PlyCountsBeyondTheBytesAreRefusedFromAFileAndAFifo) {
+  TempDir dir;
+  const std::string body =
+      "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\n"
+      "property float y\nproperty float z\nend_header\n" +
+      std::string(24, '\0');  // a header of 117 bytes, 100 points of 12 bytes needed
+  write(dir / "short.ply", body);
+  const std::string from_file = expect_input_error(dir / "short.ply");
+  EXPECT_NE(from_file.find("': the header's element counts need at least 1317 bytes, the file "
+                           "has 141"),
+            std::string::npos)
+      << from_file;
+  const fs::path fifo = dir / "f.ply";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const int hold = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
+  ASSERT_GE(hold, 0);
+  const int w = ::open(fifo.c_str(), O_WRONLY);
+  ASSERT_GE(w, 0);
+  ASSERT_EQ(::write(w, body.data(), body.size()), static_cast<ssize_t>(body.size()));
+  ::close(w);
+  const std::string from_fifo = expect_input_error(fifo);
+  ::close(hold);
+  EXPECT_NE(from_fifo.find("': the header's element counts need at least 1317 bytes, the pipe "
+                           "gave 141"),
+            std::string::npos)
+      << from_fifo;
+}
+
+// The header is read alone first (its first MiB); a binary_compressed body's two sizes that
+// start within the last 8 bytes of that MiB, or just after it, are read from the file.
+TEST(LoadCloud, CompressedSizesAfterTheFirstMebibyteAreRead) {
+  TempDir dir;
+  const std::string fields = header("x y z", "4 4 4", "F F F", "1 1 1", 1, "binary_compressed");
+  const float xyz[3] = {0.25f, -0.5f, 1.0f};
+  std::string data = std::string{'\x0d', 0, 0, 0, '\x0c', 0, 0, 0, '\x0b'};  // 13, 12, run of 12
+  data.append(reinterpret_cast<const char*>(xyz), sizeof xyz);
+  for (const std::size_t offset : {(std::size_t{1} << 20) - 4, std::size_t{1} << 20}) {
+    const std::size_t pad = offset - fields.size() - 3;  // "# " and the comment's newline
+    write(dir / "c.pcd", "# " + std::string(pad, 'c') + "\n" + fields + data);
+    const PointCloud c = primgrasp::load_cloud((dir / "c.pcd").string());
+    ASSERT_EQ(c.size(), 1u) << offset;
+    EXPECT_EQ(c.points[0], Eigen::Vector3f(0.25f, -0.5f, 1.0f)) << offset;
+  }
+}
+
 // A pipe is read up to the cap and no further: more is an error, not an allocation.
 TEST(ReadDescriptor, PipeBeyondTheCapIsRefused) {
   int fds[2];

@@ -6,6 +6,7 @@
 #include <cctype>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 
 #include "io/input_file.h"
 #include "io/pcd.h"
@@ -28,34 +29,45 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
+// Reads `n` bytes at `offset` of a cloud's source into `out` (replacing it); throws FormatError.
+using ReadBytes = std::function<void(std::uint64_t offset, std::size_t n, std::string* out)>;
+
+// How many of a source's `available` bytes the body is to be read from, the cloud's header at
+// the start of `head` checked against them: a PLY's element counts (the message ends with
+// `source`, e.g. "the file has", and the count), a PCD's points (pcd_bytes_needed, the first
+// data words, a binary_compressed body's sizes, taken from `head`, or from `read_more` when
+// `head` stops before them). Throws FormatError.
+std::uint64_t body_end(const std::string& head, std::uint64_t available, bool ply,
+                       const std::string& source, const ReadBytes& read_more) {
+  if (ply) {
+    const std::uint64_t need = io::ply_min_bytes(head);
+    if (need > available) {
+      throw io::FormatError("the header's element counts need at least " + std::to_string(need) +
+                            " bytes, " + source + " " + std::to_string(available));
+    }
+    return available;
+  }
+  const io::PcdHeader h = io::parse_pcd_header(head);
+  std::string words = head.substr(std::min(head.size(), h.data_offset), 8);
+  if (words.size() < 8 && h.data_offset + words.size() < available && read_more) {
+    read_more(h.data_offset,
+              static_cast<std::size_t>(std::min<std::uint64_t>(8, available - h.data_offset)),
+              &words);
+  }
+  return io::pcd_bytes_needed(h, available, words);
+}
+
 // The header alone first, so that a file whose header is not a cloud's, or whose counts the
 // file cannot hold, is refused before its body is read.
 std::string read_checked(io::InputFile& file, bool ply) {
-  std::string bytes;
+  const auto read = [&file](std::uint64_t offset, std::size_t n, std::string* out) {
+    if (!file.read(offset, n, out)) throw io::FormatError(file.reason());
+  };
   const std::size_t header_limit = ply ? io::kMaxPlyHeaderBytes : io::kMaxPcdHeaderBytes;
-  const std::size_t prefix =
-      static_cast<std::size_t>(std::min<std::uint64_t>(file.size(), header_limit));
-  if (!file.read(0, prefix, &bytes)) throw io::FormatError(file.reason());
-  std::uint64_t end = file.size();
-  if (ply) {
-    const std::uint64_t need = io::ply_min_bytes(bytes);
-    if (need > file.size()) {
-      throw io::FormatError("the header's element counts need at least " + std::to_string(need) +
-                            " bytes, the file has " + std::to_string(file.size()));
-    }
-  } else {
-    const io::PcdHeader h = io::parse_pcd_header(bytes);
-    std::string words = bytes.substr(std::min(bytes.size(), h.data_offset), 8);
-    if (words.size() < 8 && h.data_offset < file.size()) {
-      const std::size_t n =
-          static_cast<std::size_t>(std::min<std::uint64_t>(8, file.size() - h.data_offset));
-      if (!file.read(h.data_offset, n, &words)) throw io::FormatError(file.reason());
-    }
-    end = io::pcd_bytes_needed(h, file.size(), words);
-  }
-  if (end > bytes.size() && !file.read(0, static_cast<std::size_t>(end), &bytes)) {
-    throw io::FormatError(file.reason());
-  }
+  std::string bytes;
+  read(0, static_cast<std::size_t>(std::min<std::uint64_t>(file.size(), header_limit)), &bytes);
+  const std::uint64_t end = body_end(bytes, file.size(), ply, "the file has", read);
+  if (end > bytes.size()) read(0, static_cast<std::size_t>(end), &bytes);
   bytes.resize(static_cast<std::size_t>(end));
   return bytes;
 }
@@ -64,19 +76,7 @@ std::string read_checked(io::InputFile& file, bool ply) {
 // its size, the bytes cut to what the body needs.
 void check_stream(std::string& bytes, bool ply) {
   if (bytes.empty()) throw io::FormatError("nothing to read (the pipe's writer sent no bytes)");
-  std::uint64_t end = bytes.size();
-  if (ply) {
-    const std::uint64_t need = io::ply_min_bytes(bytes);
-    if (need > bytes.size()) {
-      throw io::FormatError("the header's element counts need at least " + std::to_string(need) +
-                            " bytes, the pipe gave " + std::to_string(bytes.size()));
-    }
-  } else {
-    const io::PcdHeader h = io::parse_pcd_header(bytes);
-    const std::string words = bytes.substr(std::min(bytes.size(), h.data_offset), 8);
-    end = io::pcd_bytes_needed(h, bytes.size(), words);
-  }
-  bytes.resize(static_cast<std::size_t>(end));
+  bytes.resize(static_cast<std::size_t>(body_end(bytes, bytes.size(), ply, "the pipe gave", {})));
 }
 
 PointCloud decode(const std::string& bytes, bool ply) {
