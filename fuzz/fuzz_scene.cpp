@@ -1,28 +1,24 @@
-// A scene YAML of the virtual sensor: parsed, validated, turned into a Scene; rendered too when
-// its image is small (at most 32 x 32) and it places no mesh file, so that runs stay fast and
-// the fuzzer reads no file.
+// A scene YAML of the virtual sensor as `synth` takes it: parsed once, each object's keys and
+// the schema checked, turned into a Scene; rendered too when its image is small (at most 32 x 32)
+// and it places no mesh file, so that runs stay fast and the fuzzer reads no file.
 #include <cstddef>
 #include <cstdint>
 #include <string>
 
 #include "config/yaml_schema.h"
 #include "primgrasp/error.h"
-#include "primgrasp/synth.h"
 #include "synth/scene.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace primgrasp;
-  static const nlohmann::json schema =
-      config::parse_schema_text(config::load_schema_file("scene.schema.json"), "scene");
   const std::string text(reinterpret_cast<const char*>(data), size);
   try {
     const YAML::Node root = config::parse_yaml_string(text, "fuzz.yaml");
-    const nlohmann::json doc = config::validate_yaml(root, schema, "fuzz.yaml");
-    const synth::Scene scene = synth::scene_from_json(doc, root, "fuzz.yaml", "/nonexistent");
+    const synth::Scene scene = synth::scene_from_yaml(root, "fuzz.yaml", "/nonexistent");
     bool small = static_cast<long>(scene.sensor.width) * scene.sensor.height <= 32 * 32;
     for (const synth::ObjectSpec& o : scene.objects)
       small = small && o.cls != synth::ObjectClass::kMesh;
-    if (small) (void)render_scene_string(text, "fuzz.yaml", "/nonexistent");
+    if (small) (void)synth::render(scene);
   } catch (const ConfigError&) {
   } catch (const InputError&) {
   }

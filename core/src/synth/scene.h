@@ -9,6 +9,8 @@
 #include <nlohmann/json.hpp>
 #include <yaml-cpp/yaml.h>
 
+#include "primgrasp/synth.h"
+
 namespace primgrasp::synth {
 
 struct SensorSpec {
@@ -68,5 +70,15 @@ struct Scene {
 // (empty: the working directory). Throws ConfigError.
 Scene scene_from_json(const nlohmann::json& doc, const YAML::Node& root, const std::string& source,
                       const std::string& base_dir = "");
+
+// The scene of a parsed scene YAML as render_scene_file and render_scene_string build it: each
+// object's keys checked, then the schema (defaults filled), then scene_from_json. Throws
+// ConfigError.
+Scene scene_from_yaml(const YAML::Node& root, const std::string& source,
+                      const std::string& base_dir = "");
+
+// Ray-casts the scene (primgrasp/synth.h: the organized cloud and its ground truth). Throws
+// InputError for a mesh file that cannot be read.
+SynthResult render(const Scene& scene);
 
 }  // namespace primgrasp::synth

@@ -471,7 +471,9 @@ nlohmann::json ground_truth(const Scene& scene, const Eigen::Isometry3d& T,
           {"objects", objects}};
 }
 
-SynthResult render(const Scene& scene) {
+}  // namespace
+
+SynthResult synth::render(const Scene& scene) {
   MeshCache meshes;
   const Eigen::Isometry3d T = camera_to_base(scene.sensor);
   nlohmann::json objects = nlohmann::json::array();
@@ -488,6 +490,8 @@ SynthResult render(const Scene& scene) {
   out.ground_truth = ground_truth(scene, T, objects);
   return out;
 }
+
+namespace {
 
 const nlohmann::json& scene_schema() {
   static const nlohmann::json schema =
@@ -541,23 +545,25 @@ void check_object_keys(const YAML::Node& root, const std::string& source) {
   }
 }
 
-SynthResult render_node(const YAML::Node& root, const std::string& source,
-                        const std::string& base_dir) {
-  check_object_keys(root, source);
-  const nlohmann::json doc = config::validate_yaml(root, scene_schema(), source);
-  return render(synth::scene_from_json(doc, root, source, base_dir));
-}
-
 }  // namespace
 
+synth::Scene synth::scene_from_yaml(const YAML::Node& root, const std::string& source,
+                                    const std::string& base_dir) {
+  check_object_keys(root, source);
+  const nlohmann::json doc = config::validate_yaml(root, scene_schema(), source);
+  return scene_from_json(doc, root, source, base_dir);
+}
+
 SynthResult render_scene_file(const std::string& scene_yaml_path) {
-  return render_node(config::parse_yaml_file(scene_yaml_path), scene_yaml_path,
-                     std::filesystem::path(scene_yaml_path).parent_path().string());
+  return synth::render(
+      synth::scene_from_yaml(config::parse_yaml_file(scene_yaml_path), scene_yaml_path,
+                             std::filesystem::path(scene_yaml_path).parent_path().string()));
 }
 
 SynthResult render_scene_string(const std::string& scene_yaml, const std::string& source_name,
                                 const std::string& base_dir) {
-  return render_node(config::parse_yaml_string(scene_yaml, source_name), source_name, base_dir);
+  return synth::render(synth::scene_from_yaml(config::parse_yaml_string(scene_yaml, source_name),
+                                              source_name, base_dir));
 }
 
 }  // namespace primgrasp
