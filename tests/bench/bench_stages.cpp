@@ -87,7 +87,7 @@ const StageInputs& inputs(const SceneSpec& spec) {
   auto in = std::make_unique<StageInputs>();
   in->cloud = load_scene(spec);
   const primgrasp::PointCloud& cloud = *in->cloud;
-  in->plane = pi::find_support_plane(cloud, c.support_plane);
+  in->plane = pi::find_support_plane(cloud, c.support_plane, c.workspace.max.z());
   in->frame = pi::compute_frame(in->plane.plane, c.frame);
   in->candidates =
       pi::workspace_points(cloud, in->frame.camera_to_base, in->plane.plane, c.workspace);
@@ -147,7 +147,8 @@ void bm_segment(benchmark::State& state, const SceneSpec* spec) {
 void bm_support_plane(benchmark::State& state, const SceneSpec* spec) {
   const auto cloud = load_scene(*spec);
   for (auto _ : state) {
-    auto plane = primgrasp::internal::find_support_plane(*cloud, env().config.support_plane);
+    auto plane = primgrasp::internal::find_support_plane(*cloud, env().config.support_plane,
+                                                         env().config.workspace.max.z());
     benchmark::DoNotOptimize(plane);
   }
 }

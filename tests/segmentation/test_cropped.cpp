@@ -1,7 +1,9 @@
 // Clouds cropped to a workspace box before the detector, leaving a table patch narrower than
-// support_plane.min_extent: the support is still found (support_plane.cropped_min_extent), a
-// box's top face is not taken for it, and the objects come out as in the whole cloud. Synthetic
-// scenes from the virtual sensor, and mOSD scenes from ../shared/data (skipped when absent).
+// support_plane.min_extent or a large box's face as the largest plane: the support is still
+// found (support_plane.cropped_min_extent), a box's face is not taken for it, and the objects
+// come out as in the whole cloud; a whole table with a wall and the floor below it stays the
+// support. Synthetic scenes from the virtual sensor, and mOSD scenes from ../shared/data
+// (skipped when absent).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -10,6 +12,8 @@
 #include <map>
 #include <string>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 #include "primgrasp/config.h"
 #include "primgrasp/detector.h"
@@ -88,16 +92,38 @@ int objects_found(const PointCloud& cloud, const Detection& d) {
 
 // The two planes agree: normals within 1 degree, offsets within 8 mm (a patch of a real table
 // is not flat to better than the inlier distance, 1 cm; mOSD's crops differ by up to 6.7 mm).
-void expect_same_plane(const primgrasp::SupportPlane& a, const primgrasp::SupportPlane& b,
-                       const std::string& what) {
-  ASSERT_TRUE(a.found && b.found) << what;
+bool same_plane(const primgrasp::SupportPlane& a, const primgrasp::SupportPlane& b) {
+  if (!a.found || !b.found) return false;
   const double deg = std::acos(std::min(1.0, a.normal.dot(b.normal))) * 180.0 / M_PI;
-  EXPECT_LT(deg, 1.0) << what;                              // RANSAC + least squares on a patch
-  EXPECT_LT(std::abs(a.offset - b.offset), 0.008) << what;  // within the 1 cm inlier distance
+  return deg < 1.0 && std::abs(a.offset - b.offset) < 0.008;
 }
 
-// A box and a can 8 cm apart, or one large box whose top face is larger than the table left
-// around it; Kinect noise.
+// A cropped cloud against its whole cloud: without the cropped search the table is not found
+// (no plane, or an object's face taken for it), with it the plane is the whole cloud's and as
+// many objects are found as in the whole cloud. Returns the crop's detection.
+Detection expect_cropped_like_whole(const PointCloud& whole, const Detection& full,
+                                    const PointCloud& cropped, const std::string& what) {
+  const Detection off = detect(cropped, "support_plane: {cropped_min_extent: 0}\n");
+  EXPECT_FALSE(same_plane(off.support_plane, full.support_plane))
+      << what << ": the crop does not need the cropped search";
+  const Detection d = detect(cropped);
+  EXPECT_TRUE(same_plane(d.support_plane, full.support_plane))
+      << what << ": normal " << d.support_plane.normal.transpose() << " offset "
+      << d.support_plane.offset << ", whole cloud " << full.support_plane.normal.transpose()
+      << " offset " << full.support_plane.offset;
+  const int found = objects_found(cropped, d), whole_found = objects_found(whole, full);
+  std::printf(
+      "[cropped] %s: %zu of %zu points kept, plane found without the search: %s, "
+      "objects found %d (whole cloud %d)\n",
+      what.c_str(), cropped.size(), whole.size(), off.support_plane.found ? "yes" : "no", found,
+      whole_found);
+  EXPECT_EQ(found, whole_found) << what;
+  return d;
+}
+
+// Synthetic scenes with Kinect noise: a box and a can 8 cm apart; one box whose top face is
+// larger than the table left around it but narrower than min_extent; one box whose top face is
+// wider than min_extent, the largest plane of the crop.
 const char* const kTwoObjects = R"(seed: 5
 sensor: {noise: kinect, look_at: [0, 0]}
 table: {size: [1.2, 0.8], center: [0, 0]}
@@ -110,6 +136,13 @@ sensor: {noise: kinect, look_at: [0, 0]}
 table: {size: [1.2, 0.8], center: [0, 0]}
 objects:
   - {type: box, size: [0.24, 0.20, 0.09], position: [0.0, 0.0]}
+)";
+const char* const kWideBox = R"(seed: 7
+sensor: {noise: kinect, look_at: [0, 0]}
+table: {size: [1.2, 0.8], center: [0, 0]}
+objects:
+  - {type: box, size: [0.34, 0.30, 0.08], position: [0.0, 0.0]}
+  - {type: cylinder, radius: 0.03, height: 0.10, position: [0.0, 0.22]}
 )";
 
 struct Cropped {
@@ -125,45 +158,79 @@ Cropped render_and_crop(const char* scene, double margin) {
   return c;
 }
 
+// The scene's `objects` labelled objects are found in the whole cloud and in the crop, and the
+// crop gives no other cluster (the table patch is not one).
+void check_synthetic(const char* scene, double margin, int objects, const std::string& what) {
+  const Cropped c = render_and_crop(scene, margin);
+  EXPECT_EQ(objects_found(c.whole, c.whole_detection), objects) << what << ": whole cloud";
+  const Detection d = expect_cropped_like_whole(c.whole, c.whole_detection, c.cropped, what);
+  EXPECT_EQ(objects_found(c.cropped, d), objects) << what;
+  EXPECT_EQ(d.objects.size(), static_cast<std::size_t>(objects)) << what;
+}
+
 TEST(CroppedCloud, TablePatchNarrowerThanMinExtentIsStillTheSupport) {
-  const Cropped c = render_and_crop(kTwoObjects, 0.03);
-  ASSERT_EQ(objects_found(c.whole, c.whole_detection), 2);
-  // Without the cropped search no plane is found: the patch is narrower than min_extent.
-  EXPECT_FALSE(detect(c.cropped, "support_plane: {cropped_min_extent: 0}\n").support_plane.found);
-  const Detection d = detect(c.cropped);
-  expect_same_plane(d.support_plane, c.whole_detection.support_plane, "cropped");
-  EXPECT_EQ(objects_found(c.cropped, d), 2);
-  EXPECT_EQ(d.objects.size(), 2u);
+  check_synthetic(kTwoObjects, 0.03, 2, "box and can");
 }
 
 TEST(CroppedCloud, BoxTopFaceLargerThanTheTablePatchIsNotTheSupport) {
-  const Cropped c = render_and_crop(kLargeBox, 0.035);
-  ASSERT_EQ(objects_found(c.whole, c.whole_detection), 1);
-  EXPECT_FALSE(detect(c.cropped, "support_plane: {cropped_min_extent: 0}\n").support_plane.found);
-  const Detection d = detect(c.cropped);
-  expect_same_plane(d.support_plane, c.whole_detection.support_plane, "cropped large box");
-  EXPECT_EQ(objects_found(c.cropped, d), 1);
+  check_synthetic(kLargeBox, 0.035, 1, "large box");
 }
 
-// mOSD scenes (boxes, occluded) cropped 3 cm around their labelled objects, so that the table
-// patch is narrower than min_extent: the same table plane and as many objects found as in the
-// whole cloud.
+// The box's top face (0.34 x 0.30 m) is the crop's largest plane and wider than min_extent; the
+// table patch and the box's sides are seen below it.
+TEST(CroppedCloud, BoxTopFaceWiderThanMinExtentIsNotTheSupport) {
+  check_synthetic(kWideBox, 0.03, 2, "wide box");
+}
+
+// mOSD scenes cropped 3 cm around their labelled objects, so that the table patch is narrower
+// than min_extent (boxes, occluded) or a large box's face is the largest plane (learn10, learn20):
+// the same table plane and as many objects found as in the whole cloud.
 TEST(CroppedCloud, MosdScenesCroppedAroundTheirObjectsKeepTheirObjects) {
   const fs::path dir = fs::path(PRIMGRASP_SHARED_DATA_DIR) / "scenes" / "mosd";
-  for (const char* name : {"learn7.pcd", "learn9.pcd", "learn16.pcd", "learn30.pcd"}) {
+  for (const char* name :
+       {"learn7.pcd", "learn9.pcd", "learn10.pcd", "learn16.pcd", "learn20.pcd", "learn30.pcd"}) {
     const fs::path file = dir / name;
     if (!fs::exists(file)) GTEST_SKIP() << "shared data missing: " << file;
     const PointCloud whole = primgrasp::load_cloud(file.string());
     const Detection full = detect(whole);
-    const PointCloud cropped = crop_around_objects(whole, full.camera_to_base, 0.03);
-    EXPECT_FALSE(detect(cropped, "support_plane: {cropped_min_extent: 0}\n").support_plane.found)
-        << name << ": the crop does not need the cropped search";
-    const Detection d = detect(cropped);
-    expect_same_plane(d.support_plane, full.support_plane, name);
-    std::printf("[cropped] %s: %zu of %zu points kept, objects found %d (whole cloud %d)\n", name,
-                cropped.size(), whole.size(), objects_found(cropped, d),
-                objects_found(whole, full));
-    EXPECT_EQ(objects_found(cropped, d), objects_found(whole, full)) << name;
+    expect_cropped_like_whole(whole, full, crop_around_objects(whole, full.camera_to_base, 0.03),
+                              name);
+  }
+}
+
+// A whole table (1.0 x 0.8 m) with points seen below it: a wall behind it (0.5 m from its
+// centre, from 0.25 m below to 0.15 m above it) and the floor 0.72 m below, in front of the wall.
+// Neither is taken for the support: the wall faces less up than the table, the floor lies
+// farther below than the workspace's top (0.6 m). 5 mm grids, camera 0.7 m behind and above.
+PointCloud table_with_wall_and_floor(bool wall) {
+  const Eigen::Vector3d eye(0.0, -0.7, 0.7);
+  const Eigen::Vector3d z = (-eye).normalized(), x = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d y = z.cross(x);  // image down
+  PointCloud c;
+  auto add = [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d q = p - eye;
+    c.points.emplace_back(float(q.dot(x)), float(q.dot(y)), float(q.dot(z)));
+  };
+  for (double u = -0.5; u < 0.5; u += 0.005) {
+    for (double v = -0.4; v < 0.4; v += 0.005) add({u, v, 0.0});     // table
+    for (double v = 0.37; v < 0.49; v += 0.005) add({u, v, -0.72});  // floor
+    if (!wall) continue;
+    for (double h = -0.25; h < 0.15; h += 0.005) add({u, 0.5, h});  // wall
+  }
+  c.width = static_cast<std::uint32_t>(c.points.size());
+  return c;
+}
+
+TEST(CroppedCloud, WholeTableWithWallAndFloorBelowItStaysTheSupport) {
+  for (bool wall : {true, false}) {
+    const Detection d = detect(table_with_wall_and_floor(wall));
+    ASSERT_TRUE(d.support_plane.found) << "wall " << wall;
+    // The table's normal in the camera frame: base +z.
+    const Eigen::Vector3d eye(0.0, -0.7, 0.7), z = (-eye).normalized();
+    const Eigen::Vector3d up(0.0, z.cross(Eigen::Vector3d::UnitX()).dot(Eigen::Vector3d::UnitZ()),
+                             z.dot(Eigen::Vector3d::UnitZ()));
+    EXPECT_GT(d.support_plane.normal.dot(up), std::cos(M_PI / 180.0)) << "wall " << wall;
+    EXPECT_NEAR(d.support_plane.offset, 0.7, 1e-3) << "wall " << wall;  // the camera's height
   }
 }
 

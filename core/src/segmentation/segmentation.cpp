@@ -112,7 +112,8 @@ void segment_prefix(const PointCloud& cloud, const DeploymentConfig& config,
   s.timings.push_back({"validate", ms_since(t0)});
 
   t0 = Clock::now();
-  SupportPlaneResult plane = find_support_plane(cloud, config.support_plane);
+  SupportPlaneResult plane =
+      find_support_plane(cloud, config.support_plane, config.workspace.max.z());
   s.timings.push_back({"support_plane", ms_since(t0)});
   if (!plane.plane.found &&
       config.support_plane.requirement == SupportPlaneOptions::Requirement::kRequired) {

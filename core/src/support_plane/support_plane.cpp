@@ -205,15 +205,16 @@ bool refine_plane(const PointCloud& cloud, const std::vector<int>& from,
   return true;
 }
 
-// Finite points farther than `threshold` below the plane n . p + d = 0 (on its side away from
-// the sensor, n . p + d < -threshold).
-std::size_t points_below(const PointCloud& cloud, const std::vector<int>& from,
-                         const Eigen::Vector3d& n, double d, float threshold) {
+// At most kBelowFraction of the points of `from` lie farther than `threshold` below the plane
+// n . p + d = 0 (on its side away from the sensor, n . p + d < -threshold).
+bool nothing_below(const PointCloud& cloud, const std::vector<int>& from, const Eigen::Vector3d& n,
+                   double d, float threshold) {
+  constexpr double kBelowFraction = 0.02;
   const Eigen::Vector3f nf = n.cast<float>();
   const float df = static_cast<float>(d);
   std::size_t below = 0;
   for (int i : from) below += nf.dot(cloud.points[static_cast<std::size_t>(i)]) + df < -threshold;
-  return below;
+  return static_cast<double>(below) <= kBelowFraction * static_cast<double>(from.size());
 }
 
 // Removes the entries of `gone` (ascending) from `from` (ascending).
@@ -227,19 +228,41 @@ void remove_sorted(const std::vector<int>& gone, std::vector<int>& from) {
   from.resize(out);
 }
 
-// Of a cloud cropped to a workspace box only a patch of the table is left, narrower than
-// min_extent, and its largest plane may be an object's face. Then the support is the first plane,
-// largest first (each found among the points the earlier ones left), that is at least
-// cropped_min_extent across, has min_inliers and has no more than kBelowFraction of the finite
-// points farther than the threshold on its side away from the sensor: nothing under the table
-// is seen, while a box's top face has the box's sides and the table below it and a front face
-// the box's top and the table beside it behind it. The plane (n, d) and s.inliers are the
-// largest plane's on entry; on success they are the support's (inliers re-selected among all
-// finite points), with its extent.
-bool lowest_plane(const PointCloud& cloud, const SupportPlaneOptions& options, float threshold,
-                  PlaneScratch& s, Eigen::Vector3d& n, double& d, PlaneExtent& extent) {
-  constexpr double kBelowFraction = 0.02;
-  if (!(options.cropped_min_extent > 0)) return false;
+// Whether a plane can be the support under the largest plane (a face with points seen below
+// it): the face's centroid lies on the plane's sensor side, more than the threshold and at most
+// max_height (the tallest object the workspace holds) above it, and the plane is either
+// parallel to the face (within kDegrees: a box's top face over the table) or faces at least
+// kDegrees more up than it (a box's front face standing on the table). Up is the image's up
+// direction, -y of the camera, a rough direction against gravity (as the `camera_axes` frame
+// takes it); so a table is not exchanged for a wall behind it (a wall faces less up) nor, more
+// than max_height below, for the floor.
+struct Under {
+  Eigen::Vector3d normal, centroid;
+  double max_height = 0.0;
+  bool holds(const Eigen::Vector3d& n, double d, double threshold) const {
+    constexpr double kDegrees = 10.0;
+    const double h = n.dot(centroid) + d;
+    if (!(h > threshold && h <= max_height)) return false;
+    const auto up_angle = [](const Eigen::Vector3d& v) {
+      return std::acos(std::clamp(-v.y(), -1.0, 1.0));
+    };
+    const double tolerance = kDegrees * M_PI / 180.0;
+    return std::acos(std::clamp(n.dot(normal), -1.0, 1.0)) <= tolerance ||
+           up_angle(n) + tolerance <= up_angle(normal);
+  }
+};
+
+// The next planes, largest first, each found by RANSAC among the points the earlier ones left
+// (s.remaining, the largest plane's inliers removed first): the support is the first that has
+// min_inliers, is at least cropped_min_extent across, has no more than kBelowFraction of the
+// finite points farther than the threshold on its side away from the sensor (nothing under a
+// table is seen, while a box's top face has the box's sides and the table below it and a front
+// face the box's top and the table beside it behind it) and, when `under` is given, lies under
+// the largest plane. On entry (n, d), s.inliers and `extent` are the largest plane's; on
+// success they are the support's (inliers re-selected among all finite points).
+bool next_support(const PointCloud& cloud, const SupportPlaneOptions& options, float threshold,
+                  const Under* under, PlaneScratch& s, Eigen::Vector3d& n, double& d,
+                  PlaneExtent& extent) {
   s.remaining = s.finite;
   PlaneExtent e = extent;
   for (int tried = 0; tried < kCroppedPlanes; ++tried) {
@@ -256,7 +279,8 @@ bool lowest_plane(const PointCloud& cloud, const SupportPlaneOptions& options, f
     }
     if (static_cast<int>(s.inliers.size()) >= options.min_inliers &&
         e.shorter >= options.cropped_min_extent &&
-        points_below(cloud, s.finite, n, d, threshold) <= kBelowFraction * s.finite.size()) {
+        nothing_below(cloud, s.finite, n, d, threshold) &&
+        (under == nullptr || (tried > 0 && under->holds(n, d, threshold)))) {
       Moments m;
       select_within(cloud, s.finite, Eigen::Vector4f(n.x(), n.y(), n.z(), d).cast<float>(),
                     threshold, &s.inliers, m);
@@ -267,9 +291,38 @@ bool lowest_plane(const PointCloud& cloud, const SupportPlaneOptions& options, f
   }
   return false;
 }
+
+// Of a cloud cropped to a workspace box only a patch of the table is left, and the largest plane
+// may be an object's face. When it is narrower than min_extent, the support is the first of
+// the planes (the largest included) next_support accepts. When it is wide enough but has points
+// seen below it (a large box's top or front face, with the box's other faces and the table
+// patch around it), the support is the first of the next planes under it (Under) that
+// next_support accepts; when there is none, the largest plane stays the support. False: no
+// support (the largest plane was too narrow and no other plane qualified).
+bool cropped_support(const PointCloud& cloud, const SupportPlaneOptions& options, double max_height,
+                     float threshold, PlaneScratch& s, Eigen::Vector3d& n, double& d,
+                     const Moments& largest, PlaneExtent& extent) {
+  if (!(options.cropped_min_extent > 0)) return extent.shorter >= options.min_extent;
+  if (extent.shorter < options.min_extent) {
+    return next_support(cloud, options, threshold, nullptr, s, n, d, extent);
+  }
+  if (nothing_below(cloud, s.finite, n, d, threshold)) return true;
+  const Under under{n, largest.mean(), max_height};
+  const Eigen::Vector3d n0 = n;
+  const double d0 = d;
+  const PlaneExtent e0 = extent;
+  const std::vector<int> inliers0 = s.inliers;
+  if (next_support(cloud, options, threshold, &under, s, n, d, extent)) return true;
+  n = n0;
+  d = d0;
+  extent = e0;
+  s.inliers = inliers0;
+  return true;
+}
 }  // namespace
 
-SupportPlaneResult find_support_plane(const PointCloud& cloud, const SupportPlaneOptions& options) {
+SupportPlaneResult find_support_plane(const PointCloud& cloud, const SupportPlaneOptions& options,
+                                      double max_height) {
   SupportPlaneResult r;
   PlaneScratch& s = thread_scratch<PlaneScratch>();
   s.finite.clear();
@@ -302,8 +355,7 @@ SupportPlaneResult find_support_plane(const PointCloud& cloud, const SupportPlan
                std::to_string(options.min_inliers);
     return r;
   }
-  if (r.extent.shorter < options.min_extent &&
-      !lowest_plane(cloud, options, threshold, s, n, d, r.extent)) {
+  if (!cropped_support(cloud, options, max_height, threshold, s, n, d, moments, r.extent)) {
     r.reason = "largest plane is " + std::to_string(r.extent.shorter) +
                " m across, less than min_extent " + std::to_string(options.min_extent);
     if (options.cropped_min_extent > 0) {

@@ -22,9 +22,14 @@ struct SupportPlaneResult {
   std::string reason;                 // why no plane was accepted; empty when found
 };
 
-// The largest plane of the cloud's finite points. It is the support plane when it has at least
-// options.min_inliers inliers and its shorter in-plane extent is >= options.min_extent. The
-// normal points toward the camera origin (offset > 0). Never throws on data.
-SupportPlaneResult find_support_plane(const PointCloud& cloud, const SupportPlaneOptions& options);
+// The support plane of the cloud's finite points: the largest plane when it has at least
+// options.min_inliers inliers, its shorter in-plane extent is >= options.min_extent and no
+// points are seen below it. Else (options.cropped_min_extent > 0: a cloud cropped to a
+// workspace box) the next planes are searched: a narrower table patch, or the plane under a
+// large face with points below it that lies at most `max_height` (m, the workspace's top above
+// the support) under that face's centroid (docs/segmentation.md). The normal points toward the
+// camera origin (offset > 0). Never throws on data.
+SupportPlaneResult find_support_plane(const PointCloud& cloud, const SupportPlaneOptions& options,
+                                      double max_height);
 
 }  // namespace primgrasp::internal
