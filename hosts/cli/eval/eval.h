@@ -187,6 +187,7 @@ struct SceneRunOptions {
   std::vector<std::string> files;
   std::string expect;  // overrides the subset from the file number
   std::string config;
+  std::string segmenter;  // when not empty, replaces the config's segmenter (default settings)
   double iou = 0.5;
 };
 std::vector<SceneResult> run_scenes(const SceneRunOptions& options);

@@ -81,8 +81,8 @@ std::vector<std::string> write_scene_pictures(const std::vector<SceneResult>& sc
 // Touching objects, clustered by each in-tree segmenter (the default config with only
 // `segmenter` changed): one picture per (scene, segmenter), clusters coloured. The scenes are
 // those where the two differ most: stacked boxes (learn21), an occluded pair (learn25), cans
-// that touch (learn42), and learn39, where lccp cuts background clutter into more clusters. Returns the
-// markdown table that shows them side by side; empty when none of the scenes was run.
+// that touch (learn42), and learn39, where lccp cuts background clutter into more clusters. Returns
+// the markdown table that shows them side by side; empty when none of the scenes was run.
 std::string write_segmenter_pictures(const std::vector<SceneResult>& scenes,
                                      const std::string& assets) {
   const std::vector<std::string> segmenters{"euclidean", "lccp"};
@@ -189,6 +189,18 @@ std::string segmentation_markdown(const std::vector<SceneResult>& scenes) {
       << f(w.ms / w.scenes, 1) << " / " << f(w.max_ms, 1) << " |\n";
   }
   return s.str();
+}
+
+// The per-subset segmentation table (segmentation_markdown) of each in-tree segmenter on the
+// report's scenes, the config otherwise unchanged.
+std::string segmenter_tables_markdown(const SceneRunOptions& scenes) {
+  std::ostringstream md;
+  for (const char* name : {"euclidean", "lccp"}) {
+    SceneRunOptions o = scenes;
+    o.segmenter = name;
+    md << "`segmenter: " << name << "`:\n\n" << segmentation_markdown(run_scenes(o)) << "\n";
+  }
+  return md.str();
 }
 
 std::string scenes_markdown(const std::vector<SceneResult>& scenes) {
@@ -437,6 +449,7 @@ int run_eval_report(const EvalArgs& args) {
   write_file_atomic(join(assets, "confusion.svg"), confusion_svg(confusion(run.views)));
   const std::vector<std::string> pictures = write_scene_pictures(scenes, assets);
   const std::string segmenter_pictures = write_segmenter_pictures(scenes, assets);
+  const std::string segmenter_tables = segmenter_tables_markdown(so);
 
   utsname u{};
   uname(&u);
@@ -577,10 +590,15 @@ int run_eval_report(const EvalArgs& args) {
        << ".html): the same detection in 3-D (`primgrasp view`, " << kPagePoints
        << " points at most)\n\n";
   }
+  md << "### Touching objects: each segmenter\n\n"
+        "The same "
+     << so.files.size()
+     << " files segmented by each in-tree segmenter (the "
+        "config with only `segmenter` changed; docs/segmentation.md):\n\n"
+     << segmenter_tables;
   if (!segmenter_pictures.empty()) {
-    md << "### Touching objects: the clusters of each segmenter\n\n"
-          "The same scenes clustered by `euclidean` and by `lccp` (the default config with only "
-          "`segmenter` changed; docs/segmentation.md), each cluster in its own colour:\n\n"
+    md << "The hard scenes clustered by `euclidean` (before) and by `lccp` (after), each "
+          "cluster in its own colour:\n\n"
        << segmenter_pictures << "\n";
   }
   md << "Machine-readable: [catalogue.json](results/catalogue.json), "

@@ -147,8 +147,16 @@ std::vector<SceneResult> run_scenes(const SceneRunOptions& options) {
                       "'");
   }
   PluginRegistry registry;
-  const DeploymentConfig config =
-      options.config.empty() ? default_config(registry) : load_config(options.config, registry);
+  DeploymentConfig config;
+  if (!options.config.empty()) {
+    config = load_config(options.config, registry);
+    if (!options.segmenter.empty()) config.segmenter = options.segmenter;
+  } else if (!options.segmenter.empty()) {
+    config = load_config_string("segmenter: " + options.segmenter + "\n",
+                                "segmenter " + options.segmenter, registry);
+  } else {
+    config = default_config(registry);
+  }
   const Detector detector(config, registry);
   std::vector<SceneResult> results;
   for (const std::string& file : options.files) {
