@@ -267,8 +267,8 @@ TEST(SphereConfig, DefaultsAndErrors) {
   // Unknown keys and values out of range: the schema, where the subtree is loaded.
   const std::string head = "primitives: [sphere]\nsphere:\n";
   EXPECT_EQ(testing::config_error(head + "  radius: 0.1\n", sphere_descriptor()),
-            "`sphere.radius`: unknown key (expected one of: band, min_inlier_ratio, radius_max, "
-            "radius_min, ransac), at deploy.yaml:3");
+            "`sphere.radius`: unknown key (expected one of: band, clear_support, min_inlier_ratio, "
+            "radius_max, radius_min, ransac), at deploy.yaml:3");
   EXPECT_EQ(testing::config_error(head + "  ransac:\n    max_iterations: 0\n", sphere_descriptor()),
             "`sphere.ransac.max_iterations`: expected an integer >= 1 and <= 1000000, got 0, at "
             "deploy.yaml:4");
