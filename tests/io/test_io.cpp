@@ -78,6 +78,31 @@ std::string expect_input_error(const fs::path& p) {
   return {};
 }
 
+// A FIFO at `path` holding `bytes` with no writer left: a reader is held open (so that the
+// writer need not wait) until this object goes, the bytes are written and the writer closed, so
+// that a load reads them all and meets the end.
+class FilledFifo {
+ public:
+  FilledFifo(const fs::path& path, const std::string& bytes) {
+    ok_ = ::mkfifo(path.c_str(), 0600) == 0 &&
+          (hold_ = ::open(path.c_str(), O_RDONLY | O_NONBLOCK)) >= 0;
+    const int w = ok_ ? ::open(path.c_str(), O_WRONLY) : -1;
+    ok_ = ok_ && w >= 0 &&
+          ::write(w, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
+    if (w >= 0) ::close(w);
+  }
+  ~FilledFifo() {
+    if (hold_ >= 0) ::close(hold_);
+  }
+  FilledFifo(const FilledFifo&) = delete;
+  FilledFifo& operator=(const FilledFifo&) = delete;
+  bool ok() const { return ok_; }
+
+ private:
+  int hold_ = -1;
+  bool ok_ = false;
+};
+
 struct SceneExpectation {
   const char* file;
   std::size_t points;
@@ -336,17 +361,12 @@ TEST(LoadCloud, FifoIsReadToItsEndAndAnEmptyOneIsRefused) {
   write(dir / "c.pcd", body);
   const PointCloud from_file = primgrasp::load_cloud((dir / "c.pcd").string());
   const fs::path fifo = dir / "f.pcd";
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  // A reader held open so that the writer need not wait, the bytes written and the writer
-  // closed: load_cloud then reads them all and meets the end.
-  const int hold = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
-  ASSERT_GE(hold, 0);
-  const int w = ::open(fifo.c_str(), O_WRONLY);
-  ASSERT_GE(w, 0);
-  ASSERT_EQ(::write(w, body.data(), body.size()), static_cast<ssize_t>(body.size()));
-  ::close(w);
-  const PointCloud from_fifo = primgrasp::load_cloud(fifo.string());
-  ::close(hold);
+  PointCloud from_fifo;
+  {
+    const FilledFifo filled(fifo, body);
+    ASSERT_TRUE(filled.ok());
+    from_fifo = primgrasp::load_cloud(fifo.string());
+  }
   ASSERT_EQ(from_fifo.size(), 3u);
   for (std::size_t i = 0; i < 3; ++i) EXPECT_EQ(from_fifo.points[i], from_file.points[i]);
   EXPECT_NE(expect_input_error(fifo).find("nothing to read"), std::string::npos);
@@ -366,15 +386,12 @@ TEST(LoadCloud, PlyCountsBeyondTheBytesAreRefusedFromAFileAndAFifo) {
             std::string::npos)
       << from_file;
   const fs::path fifo = dir / "f.ply";
-  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
-  const int hold = ::open(fifo.c_str(), O_RDONLY | O_NONBLOCK);
-  ASSERT_GE(hold, 0);
-  const int w = ::open(fifo.c_str(), O_WRONLY);
-  ASSERT_GE(w, 0);
-  ASSERT_EQ(::write(w, body.data(), body.size()), static_cast<ssize_t>(body.size()));
-  ::close(w);
-  const std::string from_fifo = expect_input_error(fifo);
-  ::close(hold);
+  std::string from_fifo;
+  {
+    const FilledFifo filled(fifo, body);
+    ASSERT_TRUE(filled.ok());
+    from_fifo = expect_input_error(fifo);
+  }
   EXPECT_NE(from_fifo.find("': the header's element counts need at least 1317 bytes, the pipe "
                            "gave 141"),
             std::string::npos)
