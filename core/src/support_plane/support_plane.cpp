@@ -259,11 +259,14 @@ struct Under {
 // table is seen, while a box's top face has the box's sides and the table below it and a front
 // face the box's top and the table beside it behind it) and, when `under` is given, lies under
 // the largest plane. On entry (n, d), s.inliers and `extent` are the largest plane's; on
-// success they are the support's (inliers re-selected among all finite points).
+// success they are the support's (inliers re-selected among all finite points). On failure
+// (n, d) and `extent` are left as they were; s.inliers holds the last plane tried.
 bool next_support(const PointCloud& cloud, const SupportPlaneOptions& options, float threshold,
                   const Under* under, PlaneScratch& s, Eigen::Vector3d& n, double& d,
                   PlaneExtent& extent) {
   s.remaining = s.finite;
+  Eigen::Vector3d tried_n = n;
+  double tried_d = d;
   PlaneExtent e = extent;
   for (int tried = 0; tried < kCroppedPlanes; ++tried) {
     if (tried > 0) {
@@ -272,15 +275,17 @@ bool next_support(const PointCloud& cloud, const SupportPlaneOptions& options, f
       if (s.remaining.size() < 3 ||
           ransac_plane(cloud, scored_points(cloud, s.remaining, options, s), options, threshold, s,
                        best) < 3 ||
-          !refine_plane(cloud, s.remaining, best, threshold, s, n, d, m)) {
+          !refine_plane(cloud, s.remaining, best, threshold, s, tried_n, tried_d, m)) {
         return false;
       }
-      e = in_plane_extent(cloud, s.inliers, m, n);
+      e = in_plane_extent(cloud, s.inliers, m, tried_n);
     }
     if (static_cast<int>(s.inliers.size()) >= options.min_inliers &&
         e.shorter >= options.cropped_min_extent &&
-        nothing_below(cloud, s.finite, n, d, threshold) &&
-        (under == nullptr || (tried > 0 && under->holds(n, d, threshold)))) {
+        nothing_below(cloud, s.finite, tried_n, tried_d, threshold) &&
+        (under == nullptr || (tried > 0 && under->holds(tried_n, tried_d, threshold)))) {
+      n = tried_n;
+      d = tried_d;
       Moments m;
       select_within(cloud, s.finite, Eigen::Vector4f(n.x(), n.y(), n.z(), d).cast<float>(),
                     threshold, &s.inliers, m);
@@ -308,15 +313,10 @@ bool cropped_support(const PointCloud& cloud, const SupportPlaneOptions& options
   }
   if (nothing_below(cloud, s.finite, n, d, threshold)) return true;
   const Under under{n, largest.mean(), max_height};
-  const Eigen::Vector3d n0 = n;
-  const double d0 = d;
-  const PlaneExtent e0 = extent;
-  const std::vector<int> inliers0 = s.inliers;
-  if (next_support(cloud, options, threshold, &under, s, n, d, extent)) return true;
-  n = n0;
-  d = d0;
-  extent = e0;
-  s.inliers = inliers0;
+  const std::vector<int> largest_inliers = s.inliers;  // next_support reuses s.inliers
+  if (!next_support(cloud, options, threshold, &under, s, n, d, extent)) {
+    s.inliers = largest_inliers;
+  }
   return true;
 }
 }  // namespace
