@@ -80,11 +80,8 @@ int peak_memory_child(const std::string& arg) {
   const auto comma = arg.find(',');
   const std::string scene = arg.substr(0, comma);
   const std::string variant = comma == std::string::npos ? "primgrasp" : arg.substr(comma + 1);
-  const SceneSpec* spec = find_scene(scene);
-  if (!spec || !scene_available(*spec)) {
-    std::fprintf(stderr, "primgrasp_bench: no scene '%s' (or its file is absent)\n", scene.c_str());
-    return 3;
-  }
+  const SceneSpec* spec = child_scene(scene);
+  if (spec == nullptr) return 3;
   Env& e = env();
   const auto cloud = load_scene(*spec);
   pcl::PointCloud<pcl::PointXYZ>::Ptr pcl_cloud;
@@ -115,11 +112,8 @@ int peak_memory_child(const std::string& arg) {
 }
 
 int detect_once(const std::string& scene) {
-  const SceneSpec* spec = find_scene(scene);
-  if (!spec || !scene_available(*spec)) {
-    std::fprintf(stderr, "primgrasp_bench: no scene '%s' (or its file is absent)\n", scene.c_str());
-    return 3;
-  }
+  const SceneSpec* spec = child_scene(scene);
+  if (spec == nullptr) return 3;
   const auto cloud = load_scene(*spec);
   const primgrasp::Detector& detector = *env().detector;
   primgrasp::Detection warm = detector.detect(*cloud);  // first-call costs stay out

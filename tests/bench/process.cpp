@@ -179,11 +179,8 @@ int first_frame_child(const std::string& arg) {
     return 2;
 #endif
   }
-  const SceneSpec* spec = find_scene(scene);
-  if (!spec || !scene_available(*spec)) {
-    std::fprintf(stderr, "primgrasp_bench: no scene '%s' (or its file is absent)\n", scene.c_str());
-    return 3;
-  }
+  const SceneSpec* spec = child_scene(scene);
+  if (spec == nullptr) return 3;
   const auto cloud = load_scene(*spec);
   const primgrasp::Detector& detector = *env().detector;
   double t0 = process_cpu_ms();

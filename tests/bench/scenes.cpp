@@ -1,6 +1,7 @@
 #include "scenes.h"
 
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -144,6 +145,15 @@ std::shared_ptr<const primgrasp::PointCloud> load_scene(const SceneSpec& spec) {
 
 bool scene_available(const SceneSpec& spec) {
   return spec.kind != SceneKind::kReal || std::filesystem::exists(spec.path);
+}
+
+const SceneSpec* child_scene(const std::string& name) {
+  const SceneSpec* spec = find_scene(name);
+  if (spec == nullptr || !scene_available(*spec)) {
+    std::fprintf(stderr, "primgrasp_bench: no scene '%s' (or its file is absent)\n", name.c_str());
+    return nullptr;
+  }
+  return spec;
 }
 
 std::size_t finite_points(const primgrasp::PointCloud& cloud) {

@@ -34,6 +34,10 @@ std::string synthetic_scene_yaml(const std::string& name);
 // False only for a real scene whose file is absent (cheap: does not load it).
 bool scene_available(const SceneSpec& spec);
 
+// The scene a child mode names, when it is known and available; else nullptr, with the line
+// "primgrasp_bench: no scene 'NAME' (or its file is absent)" on stderr.
+const SceneSpec* child_scene(const std::string& name);
+
 std::string shared_data_dir();
 std::size_t finite_points(const primgrasp::PointCloud& cloud);
 
