@@ -34,8 +34,12 @@ struct SupportPlaneOptions {
   int ransac_points = 20000;
   int min_inliers = 2000;    // fewer inliers: no support plane
   double min_extent = 0.25;  // m, smallest side of the inliers' extent in the plane
-  // m; when the largest plane is narrower than min_extent (a cloud cropped to the workspace),
-  // the first of the next planes this wide with no points below it is the support (0: off).
+  // m; the largest plane is searched past when it is narrower than min_extent (a cloud cropped
+  // to the workspace), or when more than 2 % of the finite points lie below it (a large box's
+  // top or front face): then the first of the next planes at least this wide, with at most 2 %
+  // of the points below it (and, in the second case, under the largest plane) is the support;
+  // the largest plane stays when none qualifies (docs/segmentation.md). 0: off, the largest
+  // plane is the support whenever it has min_inliers and min_extent.
   double cropped_min_extent = 0.10;
   std::uint64_t seed = 42;
 };
