@@ -16,7 +16,9 @@ function(pg_fuzz_target name)
 endfunction()
 
 set(pg_fuzz_plugins pg_primitive_sphere_impl pg_primitive_cylinder_impl pg_primitive_box_impl
-  pg_robot_parallel_gripper_impl pg_robot_mico_impl pg_segmenter_euclidean_impl)
+  pg_grasp_strategy_sphere_paper_impl pg_grasp_strategy_cylinder_paper_impl
+  pg_grasp_strategy_box_paper_impl pg_robot_parallel_gripper_impl pg_robot_mico_impl
+  pg_segmenter_euclidean_impl)
 set(pg_fuzz_scorers pg_intent_scorer_goal_inference_impl pg_intent_scorer_distance_orientation_impl)
 
 pg_fuzz_target(pcd LIBS pg_stage_io)
@@ -26,4 +28,4 @@ pg_fuzz_target(scene LIBS pg_stage_synth pg_stage_config pg_stage_io pg_stage_ba
 pg_fuzz_target(detection LIBS pg_stage_output pg_stage_io pg_stage_base)
 pg_fuzz_target(trajectory LIBS pg_cli_intent ${pg_fuzz_scorers})
 pg_fuzz_target(plugin_descriptor LIBS primgrasp_core pg_robot_parallel_gripper_impl
-  pg_primitive_sphere_impl pg_segmenter_euclidean_impl)
+  pg_primitive_sphere_impl pg_grasp_strategy_sphere_paper_impl pg_segmenter_euclidean_impl)

@@ -16,6 +16,9 @@
 #include "robots/mico/mico.h"
 #include "robots/parallel_gripper/parallel_gripper.h"
 #include "segmenters/euclidean/euclidean.h"
+#include "strategies/box_paper/box_paper.h"
+#include "strategies/cylinder_paper/cylinder_paper.h"
+#include "strategies/sphere_paper/sphere_paper.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace primgrasp;
@@ -24,6 +27,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     r->add_static(sphere_descriptor());
     r->add_static(cylinder_descriptor());
     r->add_static(box_descriptor());
+    r->add_static(sphere_paper_descriptor());
+    r->add_static(cylinder_paper_descriptor());
+    r->add_static(box_paper_descriptor());
     r->add_static(parallel_gripper_descriptor());
     r->add_static(mico_descriptor());
     r->add_static(euclidean_segmenter_descriptor());

@@ -373,11 +373,12 @@ def descriptors(out):
               '{"properties": 5}', '{"type": "object", "properties": {"n": {"type": "string", '
               '"pattern": "^[a-z]+$", "default": "' + "a" * 300 + '"}}}']
     abi = plugin_abi()
-    for kind in (1, 2, 3, 4):
+    for kind in (1, 2, 3, 4, 5):
+        serves = b"\x00sphere" if kind == 5 else b""
         for flags in (3, 7, 11):
             for text in texts:
-                write(out, "plugin_descriptor",
-                      le32(abi) + bytes([kind, flags]) + b"fuzzp\x001.0.0\x00" + text.encode())
+                write(out, "plugin_descriptor", le32(abi) + bytes([kind, flags]) +
+                      b"fuzzp\x001.0.0\x00" + text.encode() + serves)
     write(out, "plugin_descriptor", le32(abi - 1) + bytes([1, 3]) + b"old\x001.0.0\x00{}")
     write(out, "plugin_descriptor", le32(abi) + bytes([9, 3]) + b"Bad-Name\x00\x00{")
 

@@ -1,8 +1,10 @@
 # The plugins that the hostile_input tests' runs of the CLI load. A plugin is loaded by name only:
-# these are the default config's primitives, segmenter and robot, and both scorers of `intent`;
+# these are the default config's primitives, their grasp strategies, segmenter and robot, and both
+# scorers of `intent`;
 # no such test names the lccp segmenter or the mico robot, so the sanitizer subset for CI
 # (`hostile_input_tests`, below) does not build them.
 set(pg_hostile_input_plugins pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
+  pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
   pg_segmenter_euclidean pg_robot_parallel_gripper pg_intent_scorer_goal_inference
   pg_intent_scorer_distance_orientation)
 

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include <gtest/gtest.h>
@@ -21,6 +22,8 @@
 #include <valijson/schema_parser.hpp>
 #include <valijson/validation_results.hpp>
 #include <valijson/validator.hpp>
+
+#include "primgrasp/config.h"
 
 namespace primgrasp::testing {
 
@@ -201,9 +204,16 @@ PluginCase case_from_json(const nlohmann::json& j) {
     c.kind = PluginKind::kPrimitive;
   } else if (kind == "robot") {
     c.kind = PluginKind::kRobotAdapter;
+  } else if (kind == "grasp_strategy") {
+    c.kind = PluginKind::kGraspStrategy;
   } else {
     throw std::invalid_argument("conformance case `" + c.name +
-                                "`: kind expected primitive or robot, got " + kind);
+                                "`: kind expected primitive, grasp_strategy or robot, got " + kind);
+  }
+  c.primitive = j.value("primitive", c.primitive);
+  if (j.contains("primitive_config")) c.primitive_config = j["primitive_config"];
+  for (const nlohmann::json& n : j.value("strategies", nlohmann::json::array())) {
+    c.strategies.push_back(n.get<std::string>());
   }
   if (j.contains("config")) c.config = j["config"];
   if (j.contains("robot_config")) c.robot_config = j["robot_config"];
@@ -224,9 +234,13 @@ PluginCase case_from_json(const nlohmann::json& j) {
   for (const nlohmann::json& s : j.value("samples", nlohmann::json::array())) {
     c.samples.push_back(sample_from_json(s));
   }
-  if (c.kind == PluginKind::kPrimitive && c.samples.empty()) {
+  if (c.kind != PluginKind::kRobotAdapter && c.samples.empty()) {
     throw std::invalid_argument("conformance case `" + c.name +
-                                "`: a primitive needs at least one sample");
+                                "`: a primitive or grasp strategy needs at least one sample");
+  }
+  if (c.kind == PluginKind::kGraspStrategy && c.primitive.empty()) {
+    throw std::invalid_argument("conformance case `" + c.name +
+                                "`: a grasp strategy needs the `primitive` that fits its samples");
   }
   return c;
 }
@@ -377,8 +391,9 @@ CheckResult check_descriptor(const PluginDescriptor* d) {
   if (d->config_schema == nullptr) r.fail("config_schema is null");
   // Each kind's factory set, and no other.
   const bool primitive = d->make_primitive != nullptr, robot = d->make_robot_adapter != nullptr,
-             scorer = d->make_intent_scorer != nullptr, segmenter = d->make_segmenter != nullptr;
-  const int factories = primitive + robot + scorer + segmenter;
+             scorer = d->make_intent_scorer != nullptr, segmenter = d->make_segmenter != nullptr,
+             strategy = d->make_grasp_strategy != nullptr;
+  const int factories = primitive + robot + scorer + segmenter + strategy;
   bool own = false;
   switch (d->kind) {
     case PluginKind::kPrimitive:
@@ -392,6 +407,13 @@ CheckResult check_descriptor(const PluginDescriptor* d) {
       break;
     case PluginKind::kSegmenter:
       own = segmenter;
+      break;
+    case PluginKind::kGraspStrategy:
+      own = strategy;
+      if (d->serves == nullptr ||
+          !std::regex_match(std::string(d->serves), std::regex("[a-z0-9_]+( [a-z0-9_]+)*"))) {
+        r.fail("serves is not primitive types [a-z0-9_]+ separated by single spaces");
+      }
       break;
     default:
       r.fail("unknown kind " + std::to_string(static_cast<std::uint32_t>(d->kind)));
@@ -415,6 +437,7 @@ CheckResult check_descriptor(const PluginInfo& info, PluginKind kind, const std:
     r.fail("version '" + info.version + "' is not a semantic version x.y.z");
   }
   if (info.file.empty()) r.fail("no file reported");
+  if (kind == PluginKind::kGraspStrategy && info.serves.empty()) r.fail("serves no type");
   return r;
 }
 
@@ -497,15 +520,16 @@ CheckResult check_model(const FitResult& fit, const Primitive& primitive, const 
   return r;
 }
 
-Outcome run_primitive(const Primitive& p, const RobotAdapter& robot, const Cluster& c,
+Outcome run_primitive(const Primitive& p, const Grasping& grasping, const Cluster& c,
                       std::uint64_t seed) {
   Outcome o;
   try {
     o.fit = p.fit(c, FitContext{seed});
-    if (o.fit.status.ok()) {
-      GraspSet made = p.grasp_strategy().generate(o.fit.model, c, robot);
-      o.grasps = std::move(made.grasps);
-      o.missing = std::move(made.missing);
+    for (const GraspStrategy* s : grasping.strategies) {
+      if (!o.fit.status.ok()) break;
+      GraspSet made = s->generate(o.fit.model, c, *grasping.robot);
+      for (Grasp& g : made.grasps) o.grasps.push_back(std::move(g));
+      for (MissingGrasp& m : made.missing) o.missing.push_back(std::move(m));
     }
   } catch (const std::exception& e) {
     o.error = std::string("threw: ") + e.what();
@@ -678,14 +702,14 @@ CheckResult check_sample_grasps(const std::vector<Grasp>& grasps, const RobotAda
 
 }  // namespace detail
 
-CheckResult check_sample(const Primitive& p, const RobotAdapter& robot, const Cluster& c,
+CheckResult check_sample(const Primitive& p, const Grasping& grasping, const Cluster& c,
                          const PluginCase& pc) {
   CheckResult r;
   const Band band = p.band();
   if (!(band.lo >= 0.0 && band.lo < band.hi && band.hi <= 1.0)) {
     r.fail("band [" + std::to_string(band.lo) + ", " + std::to_string(band.hi) + "] invalid");
   }
-  const Outcome o = run_primitive(p, robot, c, pc.seed);
+  const Outcome o = run_primitive(p, grasping, c, pc.seed);
   if (!o.error.empty()) {
     r.fail(o.error);
     return r;
@@ -699,17 +723,18 @@ CheckResult check_sample(const Primitive& p, const RobotAdapter& robot, const Cl
   r.merge(detail::check_completed_fit(p, c, pc.seed, o.fit), "");
   r.merge(detail::check_written_over(p, c, pc.seed, o.fit, &o.fit.model), "");
   r.merge(detail::check_surface_distances(p, c, o.fit.model, pc.tolerances.surface_distance), "");
-  r.merge(detail::check_sample_grasps(o.grasps, robot, c, pc), "");
+  if (grasping.strategies.empty()) return r;  // no strategy: nothing grasps the model
+  r.merge(detail::check_sample_grasps(o.grasps, *grasping.robot, c, pc), "");
   r.merge(check_missing_grasps(o.grasps, o.missing), "");
   return r;
 }
 
-CheckResult check_deterministic(const Primitive& p, const RobotAdapter& robot, const Cluster& c,
+CheckResult check_deterministic(const Primitive& p, const Grasping& grasping, const Cluster& c,
                                 std::uint64_t seed) {
   CheckResult r;
-  const Outcome a = run_primitive(p, robot, c, seed);
+  const Outcome a = run_primitive(p, grasping, c, seed);
   const Cluster copy = c;
-  const Outcome b = run_primitive(p, robot, copy, seed);
+  const Outcome b = run_primitive(p, grasping, copy, seed);
   if (!a.error.empty()) r.fail(a.error);
   if (detail::fingerprint(a.fit, a.grasps) != detail::fingerprint(b.fit, b.grasps) ||
       detail::missing_fingerprint(a.missing) != detail::missing_fingerprint(b.missing) ||
@@ -727,18 +752,22 @@ std::vector<DegenerateCase> degenerate_cases() {
           {"NaN points", shapes::with_nan(shapes::sphere({0.0, 0.0, 0.05}, 0.04))}};
 }
 
-CheckResult check_degenerate(const Primitive& p, const RobotAdapter& robot, std::uint64_t seed,
+CheckResult check_degenerate(const Primitive& p, const Grasping& grasping, std::uint64_t seed,
                              const std::vector<std::string>& may_fit, const Tolerances& tol) {
   CheckResult r;
   for (const DegenerateCase& d : degenerate_cases()) {
-    const Outcome o = run_primitive(p, robot, d.cluster, seed);
+    const Outcome o = run_primitive(p, grasping, d.cluster, seed);
     const bool allowed = std::find(may_fit.begin(), may_fit.end(), d.name) != may_fit.end();
     if (!o.error.empty()) {
       r.fail(d.name + ": " + o.error);
     } else if (o.fit.status.ok() && allowed) {
       r.merge(check_model(o.fit, p, d.cluster), d.name + ": model: ");
-      for (const Grasp& g : o.grasps) r.merge(check_grasp(g, robot, tol), d.name + ": grasp: ");
-      r.merge(check_missing_grasps(o.grasps, o.missing), d.name + ": ");
+      for (const Grasp& g : o.grasps) {
+        r.merge(check_grasp(g, *grasping.robot, tol), d.name + ": grasp: ");
+      }
+      if (!grasping.strategies.empty()) {
+        r.merge(check_missing_grasps(o.grasps, o.missing), d.name + ": ");
+      }
     } else if (o.fit.status.ok()) {
       r.fail(d.name + ": fit returned ok, expected a non-ok status");
     } else if (o.fit.status.message.empty()) {
@@ -765,12 +794,12 @@ std::vector<std::vector<std::string>> run_concurrently(
   return out;
 }
 
-CheckResult check_thread_safe(const Primitive& p, const RobotAdapter& robot,
+CheckResult check_thread_safe(const Primitive& p, const Grasping& grasping,
                               const std::vector<Cluster>& clusters, std::uint64_t seed,
                               int threads) {
   CheckResult r;
   auto fp = [&](std::size_t i) {
-    const Outcome o = run_primitive(p, robot, clusters[i], seed);
+    const Outcome o = run_primitive(p, grasping, clusters[i], seed);
     return o.error + detail::fingerprint(o.fit, o.grasps) + detail::missing_fingerprint(o.missing);
   };
   std::vector<std::string> serial;
@@ -783,6 +812,92 @@ CheckResult check_thread_safe(const Primitive& p, const RobotAdapter& robot,
                " differs from the serial result");
       }
     }
+  }
+  return r;
+}
+
+// ---- grasp strategies --------------------------------------------------------------------------
+
+CheckResult check_strategy_labels(const Primitive& p, const GraspStrategy& s,
+                                  const RobotAdapter& robot, const std::vector<Cluster>& clusters,
+                                  std::uint64_t seed) {
+  CheckResult r;
+  const std::vector<std::string> labels = s.labels(p.type());
+  if (labels.empty()) r.fail("labels(\"" + p.type() + "\") is empty");
+  for (std::size_t i = 0; i < labels.size(); ++i) {
+    if (!std::regex_match(labels[i], std::regex("[a-z0-9_]+"))) {
+      r.fail("label '" + labels[i] + "' is not [a-z0-9_]+");
+    }
+    if (std::find(labels.begin(), labels.begin() + i, labels[i]) != labels.begin() + i) {
+      r.fail("label '" + labels[i] + "' listed twice");
+    }
+  }
+  auto declared = [&](const std::string& l) {
+    return std::find(labels.begin(), labels.end(), l) != labels.end();
+  };
+  for (std::size_t i = 0; i < clusters.size(); ++i) {
+    const Outcome o = run_primitive(p, Grasping{&robot, {&s}}, clusters[i], seed);
+    const std::string who = "sample " + std::to_string(i) + ": ";
+    for (const Grasp& g : o.grasps) {
+      if (!declared(g.label)) r.fail(who + "grasp '" + g.label + "' is not among labels()");
+    }
+    for (const MissingGrasp& m : o.missing) {
+      if (!declared(m.label)) r.fail(who + "missing '" + m.label + "' is not among labels()");
+    }
+  }
+  return r;
+}
+
+namespace detail {
+
+// Unusable variants of a fitted model of p's type: no parameters, each parameter NaN, each
+// parameter dropped, each emptied.
+std::vector<std::pair<std::string, PrimitiveModel>> invalid_models(const std::string& type,
+                                                                   const PrimitiveModel& fitted) {
+  std::vector<std::pair<std::string, PrimitiveModel>> out;
+  PrimitiveModel bare;
+  bare.type = type;
+  out.emplace_back("no parameters", bare);
+  for (std::size_t k = 0; k < fitted.params.size(); ++k) {
+    const std::string& name = fitted.params[k].name;
+    PrimitiveModel nan = fitted, dropped = fitted, emptied = fitted;
+    for (double& v : nan.params[k].values) v = kNaN;
+    dropped.params.erase(dropped.params.begin() + static_cast<std::ptrdiff_t>(k));
+    emptied.params[k].values.clear();
+    out.emplace_back("`" + name + "` NaN", std::move(nan));
+    out.emplace_back("`" + name + "` dropped", std::move(dropped));
+    out.emplace_back("`" + name + "` empty", std::move(emptied));
+  }
+  return out;
+}
+
+bool grasp_finite(const Grasp& g) {
+  return g.g_p.allFinite() && g.g1.allFinite() && g.g2.allFinite() && g.pose.allFinite() &&
+         g.pre_grasp.allFinite();
+}
+
+}  // namespace detail
+
+CheckResult check_strategy_invalid_models(const Primitive& p, const GraspStrategy& s,
+                                          const RobotAdapter& robot, const Cluster& sample,
+                                          std::uint64_t seed) {
+  CheckResult r;
+  const FitResult fit = p.fit(sample, FitContext{seed});
+  for (const auto& [what, model] : detail::invalid_models(p.type(), fit.model)) {
+    GraspSet made;
+    try {
+      made = s.generate(model, sample, robot);
+    } catch (const std::exception& e) {
+      r.fail(what + ": threw: " + e.what());
+      continue;
+    } catch (...) {
+      r.fail(what + ": threw a non-std exception");
+      continue;
+    }
+    for (const Grasp& g : made.grasps) {
+      if (!detail::grasp_finite(g)) r.fail(what + ": grasp '" + g.label + "' is not finite");
+    }
+    r.merge(check_missing_grasps(made.grasps, made.missing), what + ": ");
   }
   return r;
 }
@@ -972,8 +1087,98 @@ std::vector<std::string> check_names(PluginKind kind) {
   if (kind == PluginKind::kPrimitive) {
     return {"descriptor", "schema", "samples", "deterministic", "degenerate", "thread_safety"};
   }
+  if (kind == PluginKind::kGraspStrategy) {
+    return {"descriptor", "schema",        "samples", "deterministic",
+            "degenerate", "thread_safety", "labels",  "invalid_models"};
+  }
   return {"descriptor", "schema", "grasps", "deterministic", "degenerate", "thread_safety"};
 }
+
+namespace detail {
+
+// The plugins a primitive's or a grasp strategy's checks run: the primitive, the robot and the
+// strategies (a primitive's: those of its type; a strategy's: itself).
+struct FitAndGrasp {
+  std::shared_ptr<Primitive> primitive;
+  std::shared_ptr<RobotAdapter> robot;
+  std::vector<std::shared_ptr<GraspStrategy>> strategies;
+  Grasping grasping;
+
+  FitAndGrasp(const PluginRegistry& registry, const PluginCase& pc, const PluginInfo& info) {
+    const bool strategy_case = pc.kind == PluginKind::kGraspStrategy;
+    const std::string prim = strategy_case ? pc.primitive : pc.name;
+    const PluginInfo pi = strategy_case ? registry.find(PluginKind::kPrimitive, prim) : info;
+    primitive = registry.create_primitive(
+        prim, plugin_config(pi.config_schema, strategy_case ? pc.primitive_config : pc.config));
+    const PluginInfo ri = registry.find(PluginKind::kRobotAdapter, pc.robot);
+    robot =
+        registry.create_robot_adapter(pc.robot, plugin_config(ri.config_schema, pc.robot_config));
+    std::vector<std::string> names = pc.strategies;
+    const DeploymentConfig defaults;
+    if (strategy_case) {
+      strategies.push_back(
+          registry.create_grasp_strategy(pc.name, plugin_config(info.config_schema, pc.config)));
+    } else if (names.empty() && defaults.strategies.count(prim)) {
+      names = defaults.strategies.at(prim);
+    }
+    if (!strategy_case) {
+      for (const std::string& n : names) {
+        const PluginInfo si = registry.find(PluginKind::kGraspStrategy, n);
+        strategies.push_back(
+            registry.create_grasp_strategy(n, plugin_config(si.config_schema, nlohmann::json())));
+      }
+    }
+    grasping.robot = robot.get();
+    for (const auto& s : strategies) grasping.strategies.push_back(s.get());
+  }
+  bool ready() const {
+    return primitive && robot &&
+           std::all_of(strategies.begin(), strategies.end(), [](const auto& s) { return !!s; });
+  }
+};
+
+CheckResult run_fit_check(const FitAndGrasp& fg, const PluginCase& pc, const PluginInfo& info,
+                          const std::string& check) {
+  CheckResult r;
+  std::vector<Cluster> clusters;
+  for (const Sample& s : pc.samples) clusters.push_back(s.cluster());
+  const Primitive& p = *fg.primitive;
+  if (check == "samples") {
+    for (std::size_t i = 0; i < clusters.size(); ++i) {
+      r.merge(check_sample(p, fg.grasping, clusters[i], pc),
+              "sample " + std::to_string(i) + " (" + pc.samples[i].describe() + "): ");
+    }
+    return r;
+  }
+  if (check == "deterministic") {
+    for (std::size_t i = 0; i < clusters.size(); ++i) {
+      r.merge(check_deterministic(p, fg.grasping, clusters[i], pc.seed),
+              "sample " + std::to_string(i) + ": ");
+    }
+    return r;
+  }
+  if (check == "degenerate") {
+    return check_degenerate(p, fg.grasping, pc.seed, pc.degenerate_may_fit, pc.tolerances);
+  }
+  if (check == "thread_safety") {
+    if (!info.thread_safe) return r;  // the descriptor promises nothing
+    return check_thread_safe(p, fg.grasping, clusters, pc.seed, pc.threads);
+  }
+  if (pc.kind == PluginKind::kGraspStrategy && check == "labels") {
+    return check_strategy_labels(p, *fg.strategies[0], *fg.robot, clusters, pc.seed);
+  }
+  if (pc.kind == PluginKind::kGraspStrategy && check == "invalid_models") {
+    for (std::size_t i = 0; i < clusters.size(); ++i) {
+      r.merge(check_strategy_invalid_models(p, *fg.strategies[0], *fg.robot, clusters[i], pc.seed),
+              "sample " + std::to_string(i) + ": ");
+    }
+    return r;
+  }
+  r.fail("unknown check '" + check + "'");
+  return r;
+}
+
+}  // namespace detail
 
 CheckResult run_check(const PluginRegistry& registry, const PluginCase& pc,
                       const std::string& check) {
@@ -983,21 +1188,13 @@ CheckResult run_check(const PluginRegistry& registry, const PluginCase& pc,
     if (check == "descriptor") return check_descriptor(info, pc.kind, pc.name);
     if (check == "schema") return check_schema(info.config_schema, pc.kind);
 
-    std::shared_ptr<RobotAdapter> robot;
-    std::shared_ptr<Primitive> primitive;
     if (pc.kind == PluginKind::kRobotAdapter) {
-      robot = registry.create_robot_adapter(pc.name, plugin_config(info.config_schema, pc.config));
-    } else {
-      primitive = registry.create_primitive(pc.name, plugin_config(info.config_schema, pc.config));
-      const PluginInfo ri = registry.find(PluginKind::kRobotAdapter, pc.robot);
-      robot =
-          registry.create_robot_adapter(pc.robot, plugin_config(ri.config_schema, pc.robot_config));
-    }
-    if (!robot || (pc.kind == PluginKind::kPrimitive && !primitive)) {
-      r.fail("the factory returned null");
-      return r;
-    }
-    if (pc.kind == PluginKind::kRobotAdapter) {
+      const auto robot =
+          registry.create_robot_adapter(pc.name, plugin_config(info.config_schema, pc.config));
+      if (!robot) {
+        r.fail("the factory returned null");
+        return r;
+      }
       if (check == "grasps") return check_robot_grasps(*robot, pc.tolerances);
       if (check == "deterministic") return check_robot_deterministic(*robot);
       if (check == "degenerate") return check_robot_degenerate(*robot, pc.tolerances);
@@ -1006,29 +1203,12 @@ CheckResult run_check(const PluginRegistry& registry, const PluginCase& pc,
         return check_robot_thread_safe(*robot, pc.threads);
       }
     } else {
-      std::vector<Cluster> clusters;
-      for (const Sample& s : pc.samples) clusters.push_back(s.cluster());
-      if (check == "samples") {
-        for (std::size_t i = 0; i < clusters.size(); ++i) {
-          r.merge(check_sample(*primitive, *robot, clusters[i], pc),
-                  "sample " + std::to_string(i) + " (" + pc.samples[i].describe() + "): ");
-        }
+      const detail::FitAndGrasp fg(registry, pc, info);
+      if (!fg.ready()) {
+        r.fail("the factory returned null");
         return r;
       }
-      if (check == "deterministic") {
-        for (std::size_t i = 0; i < clusters.size(); ++i) {
-          r.merge(check_deterministic(*primitive, *robot, clusters[i], pc.seed),
-                  "sample " + std::to_string(i) + ": ");
-        }
-        return r;
-      }
-      if (check == "degenerate") {
-        return check_degenerate(*primitive, *robot, pc.seed, pc.degenerate_may_fit, pc.tolerances);
-      }
-      if (check == "thread_safety") {
-        if (!info.thread_safe) return r;
-        return check_thread_safe(*primitive, *robot, clusters, pc.seed, pc.threads);
-      }
+      return detail::run_fit_check(fg, pc, info, check);
     }
     r.fail("unknown check '" + check + "'");
   } catch (const std::exception& e) {

@@ -53,12 +53,18 @@ int run_plugins(const PluginsArgs& args) {
   std::ostringstream out;
   out << "search path:\n";
   for (const std::string& dir : registry.search_path()) out << "  " << dir << "\n";
+  // A grasp strategy also says which primitive types it serves, after its file.
   out << std::left << std::setw(15) << "KIND" << std::setw(22) << "NAME" << std::setw(10)
       << "VERSION" << std::setw(5) << "ABI"
-      << "FILE\n";
+      << "FILE [SERVES]\n";
   for (const PluginInfo& p : listing.found) {
     out << std::setw(15) << to_string(p.kind) << std::setw(22) << p.name << std::setw(10)
-        << p.version << std::setw(5) << p.abi_version << p.file << "\n";
+        << p.version << std::setw(5) << p.abi_version << p.file;
+    if (!p.serves.empty()) {
+      out << "  serves:";
+      for (const std::string& type : p.serves) out << " " << type;
+    }
+    out << "\n";
   }
   for (const std::string& problem : listing.problems) out << "refused: " << problem << "\n";
   write_stdout(out.str());

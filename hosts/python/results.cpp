@@ -74,6 +74,7 @@ void bind_grasp(py::module_& m) {
   py::class_<Grasp>(m, "Grasp")
       .def_property_readonly("kind", [](const Grasp& g) { return to_string(g.kind); })
       .def_readonly("label", &Grasp::label)
+      .def_readonly("strategy", &Grasp::strategy)
       .def_property_readonly("g_p", viewed<Grasp>([](const Grasp& g) -> auto& { return g.g_p; }))
       .def_property_readonly("g_p_offset",
                              viewed<Grasp>([](const Grasp& g) -> auto& { return g.g_p_offset; }))
@@ -96,6 +97,7 @@ void bind_missing_grasp(py::module_& m) {
       .def_readonly("label", &MissingGrasp::label)
       .def_property_readonly("reason", [](const MissingGrasp& g) { return to_string(g.reason); })
       .def_readonly("message", &MissingGrasp::message)
+      .def_readonly("strategy", &MissingGrasp::strategy)
       .def("__repr__", [](const MissingGrasp& g) {
         return "<primgrasp.MissingGrasp '" + g.label + "': " + to_string(g.reason) + ">";
       });

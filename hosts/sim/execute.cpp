@@ -13,7 +13,6 @@
 
 #include "eval.h"
 #include "primgrasp/error.h"
-#include "primgrasp/grasp_strategy.h"
 
 namespace primgrasp::sim {
 namespace {
@@ -174,7 +173,7 @@ std::vector<Grasp> ideal_grasps(const RenderedScene& s, int id, const Pipeline& 
     if (!eval::ideal_model(t, Eigen::Matrix4d::Identity(), sensor, model, cluster, why)) return {};
     const auto prim = pipeline.primitives.find(model.type);
     if (prim == pipeline.primitives.end()) return {};
-    return prim->second->grasp_strategy().generate(model, cluster, *pipeline.robot).grasps;
+    return pipeline.detector->grasps(model, cluster).grasps;
   }
   return {};
 }

@@ -55,6 +55,7 @@ json grasp_json(const Grasp& g, int rank, const ViewOptions& options) {
   json free = g.collision.checked ? json(g.collision.free) : json(nullptr);
   return {{"kind", to_string(g.kind)},
           {"label", g.label},
+          {"strategy", g.strategy},
           {"fits", g.fits_gripper},
           {"free", free},
           {"rank", rank},

@@ -12,7 +12,6 @@
 #include "primgrasp/io.h"
 #include "primgrasp/output.h"
 #include "primgrasp/primitive.h"
-#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/robot_adapter.h"
 #include "primgrasp/segmenter.h"
 #include "scenes.h"
@@ -261,19 +260,16 @@ void bm_fit(benchmark::State& state, const SceneSpec* spec, std::size_t k) {
   state.counters["fitted"] = fits;
 }
 
-// Grasp generation (Tables II-IV with the robot adapter) for every fitted model of primitive k.
+// Grasp generation (the configured strategies, Tables II-IV by default, with the robot adapter)
+// for every fitted model of primitive k.
 void bm_grasps(benchmark::State& state, const SceneSpec* spec, std::size_t k) {
   const StageInputs& in = inputs(*spec);
-  const Plugins& p = plugins();
   std::size_t grasps = 0;
   for (auto _ : state) {
     grasps = 0;
     for (std::size_t i = 0; i < in.clusters.size(); ++i) {
       if (in.chosen[i] != static_cast<int>(k) || !in.models[i]) continue;
-      auto g = p.primitives[k]
-                   ->grasp_strategy()
-                   .generate(*in.models[i], in.clusters[i], *p.robot)
-                   .grasps;
+      auto g = env().detector->grasps(*in.models[i], in.clusters[i]).grasps;
       grasps += g.size();
       benchmark::DoNotOptimize(g);
     }

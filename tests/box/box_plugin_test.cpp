@@ -51,7 +51,7 @@ TEST(BoxPluginModule, SchemaRejectsUnknownAndBadKeys) {
   registry.add_search_path(kPluginDir);
   for (const char* yaml : {"primitives: [box]\nbox:\n  radius: 0.1\n",
                            "primitives: [box]\nbox:\n  plane:\n    max_iterations: 0\n",
-                           "primitives: [box]\nbox:\n  direction_tolerance_deg: 60\n"}) {
+                           "primitives: [box]\nbox_paper:\n  direction_tolerance_deg: 60\n"}) {
     try {
       load_config_string(yaml, "bad.yaml", registry);
       ADD_FAILURE() << "accepted: " << yaml;

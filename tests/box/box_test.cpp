@@ -18,6 +18,7 @@
 #include "common/support_clearance.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
+#include "box_paper.h"
 #include "primgrasp/grasp_strategy.h"
 #include "plugin_config_errors.h"
 #include "synthetic_clusters.h"
@@ -127,6 +128,7 @@ double angle(const Eigen::Vector3d& a, const Eigen::Vector3d& b) {
 class BoxViews : public ::testing::TestWithParam<BoxCase> {
  protected:
   std::unique_ptr<Primitive> box_ = make_box(nlohmann::json::object());
+  std::unique_ptr<GraspStrategy> grasps_ = make_box_paper(nlohmann::json::object());
   // A MICO-like gripper: Omega = 0.17 m opens around every test box's thin side.
   std::unique_ptr<RobotAdapter> robot_ = make_parallel_gripper({{"max_opening", 0.17}});
 };
@@ -260,8 +262,7 @@ TEST_P(BoxViews, GraspsFollowTableIV) {
   const Scene s = make_scene(c);
   const FitResult r = box_->fit(s.cluster, {});
   ASSERT_TRUE(r.status.ok()) << r.status.message;
-  const std::vector<Grasp> grasps =
-      box_->grasp_strategy().generate(r.model, s.cluster, *robot_).grasps;
+  const std::vector<Grasp> grasps = grasps_->generate(r.model, s.cluster, *robot_).grasps;
   const Eigen::Vector3d v0 = r.model.vec3("v0"), v1 = r.model.vec3("v1");
 
   int tops = 0, sides = 0;
@@ -422,10 +423,10 @@ TEST(BoxTableIV, ClearSupportOffKeepsTheTopFacesCentroid) {
   const Scene s = make_scene(c);
   auto robot = make_parallel_gripper(nlohmann::json::object());
   auto top_of = [&](const nlohmann::json& config) {
-    auto box = make_box(config);
+    auto box = make_box(nlohmann::json::object());
     const FitResult r = box->fit(s.cluster, {});
     EXPECT_TRUE(r.status.ok()) << r.status.message;
-    for (const Grasp& g : box->grasp_strategy().generate(r.model, s.cluster, *robot).grasps) {
+    for (const Grasp& g : make_box_paper(config)->generate(r.model, s.cluster, *robot).grasps) {
       if (g.label == "top") return g;
     }
     ADD_FAILURE() << "no top grasp";
@@ -439,7 +440,7 @@ TEST(BoxTableIV, ClearSupportOffKeepsTheTopFacesCentroid) {
               plugin_support::kSupportClearance, 1e-6);
   EXPECT_NEAR(raised.g_p.x(), paper.g_p.x(), 1e-9);  // only up
   EXPECT_NEAR(raised.g_p.y(), paper.g_p.y(), 1e-9);
-  EXPECT_THROW(make_box({{"clear_support", "no"}}), ConfigError);
+  EXPECT_THROW(make_box_paper({{"clear_support", "no"}}), ConfigError);
 }
 
 // The cereal box upright, 25 cm to the side: PCA gives v0 near its depth and v1 near its width
@@ -455,8 +456,7 @@ TEST(BoxTableIV, CerealBoxSideAndTop) {
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   EXPECT_GT(std::abs(r.model.vec3("v0").y()), std::cos(15 * kDeg));
   EXPECT_GT(std::abs(r.model.vec3("v1").x()), std::cos(15 * kDeg));
-  const std::vector<Grasp> grasps =
-      box->grasp_strategy().generate(r.model, s.cluster, *robot).grasps;
+  const std::vector<Grasp> grasps = make_box_paper({})->generate(r.model, s.cluster, *robot).grasps;
   ASSERT_EQ(grasps.size(), 2u);
   for (const Grasp& g : grasps) {
     const Eigen::Vector3d closing = (g.g2 - g.g1).normalized();
@@ -499,7 +499,7 @@ TEST(BoxTableIV, OppositeFacesAreLeftAndRight) {
   m.set("plane_2_points", std::vector<double>{900});
   auto box = make_box({});
   auto robot = make_parallel_gripper({{"max_opening", 0.17}});
-  const GraspSet set = box->grasp_strategy().generate(m, Cluster{}, *robot);
+  const GraspSet set = make_box_paper({})->generate(m, Cluster{}, *robot);
   const std::vector<Grasp>& grasps = set.grasps;
   // No face points up: the Top group is missing, and says so.
   ASSERT_EQ(set.missing.size(), 1u);
@@ -514,7 +514,7 @@ TEST(BoxTableIV, OppositeFacesAreLeftAndRight) {
   EXPECT_NEAR(grasps[1].g_p.x(), 0.05, 1e-12);
   for (const Grasp& g : grasps) EXPECT_NEAR(g.object_width, 0.05, 1e-12);
   // A model without the documented parameters gives no grasp rather than a crash.
-  EXPECT_TRUE(box->grasp_strategy().generate(PrimitiveModel{}, Cluster{}, *robot).grasps.empty());
+  EXPECT_TRUE(make_box_paper({})->generate(PrimitiveModel{}, Cluster{}, *robot).grasps.empty());
 }
 
 // A flat box seen from above has v0 ~ z_hat: the Top grasp cannot close along v0 and closes
@@ -526,8 +526,7 @@ TEST(BoxTableIV, FlatBoxTopGraspClosesAcrossItsWidth) {
   const FitResult r = box->fit(s.cluster, {});
   ASSERT_TRUE(r.status.ok()) << r.status.message;
   EXPECT_GT(std::abs(r.model.vec3("v0").z()), std::cos(30 * kDeg));
-  const std::vector<Grasp> grasps =
-      box->grasp_strategy().generate(r.model, s.cluster, *robot).grasps;
+  const std::vector<Grasp> grasps = make_box_paper({})->generate(r.model, s.cluster, *robot).grasps;
   const auto top =
       std::find_if(grasps.begin(), grasps.end(), [](const Grasp& g) { return g.label == "top"; });
   ASSERT_NE(top, grasps.end());

@@ -233,6 +233,15 @@ TEST_F(CliTest, PluginsListsShippedPlugins) {
   for (const char* name : {"sphere", "cylinder", "box", "parallel_gripper"}) {
     EXPECT_NE(r.out.find(name), std::string::npos) << name << " missing from:\n" << r.out;
   }
+  // Each grasp strategy with the primitive types it serves, at the end of its line.
+  for (const char* type : {"sphere", "cylinder", "box"}) {
+    const std::string name = std::string(type) + "_paper";
+    const std::size_t line = r.out.find(name + " ");  // NAME column, of the strategy's row
+    ASSERT_NE(line, std::string::npos) << name << " missing from:\n" << r.out;
+    EXPECT_EQ(r.out.rfind("\ngrasp_strategy ", line), r.out.rfind('\n', line)) << r.out;
+    const std::string rest = r.out.substr(line, r.out.find('\n', line) - line);
+    EXPECT_NE(rest.find(std::string("serves: ") + type), std::string::npos) << rest;
+  }
 }
 
 TEST_F(CliTest, MugSceneIsSchemaValidWithOneMug) {
@@ -425,7 +434,7 @@ TEST_F(CliTest, DetectionIsSelfDescribing) {
   ASSERT_EQ(r.code, 0) << r.err;
   const json doc = json::parse(r.out);
   expect_schema_valid(doc);
-  EXPECT_EQ(doc["schema_version"], "1.3");
+  EXPECT_EQ(doc["schema_version"], "1.4");
   std::string version = run("--version").out;
   version.erase(version.find_last_not_of("\n") + 1);
   EXPECT_EQ(doc["generator"]["version"], version);
@@ -440,7 +449,9 @@ TEST_F(CliTest, DetectionIsSelfDescribing) {
     names.push_back(p["name"]);
     EXPECT_FALSE(p["version"].get<std::string>().empty()) << p;
   }
-  EXPECT_EQ(names, (std::vector<std::string>{"sphere", "cylinder", "box", "parallel_gripper"}));
+  EXPECT_EQ(names, (std::vector<std::string>{"sphere", "cylinder", "box", "box_paper",
+                                             "cylinder_paper", "sphere_paper",
+                                             "parallel_gripper"}));
   EXPECT_EQ(doc["config"]["source"], franka.string());
   ASSERT_TRUE(doc["config"].contains("effective"));
 

@@ -6,14 +6,17 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "config/yaml_schema.h"
 #include "primgrasp/config.h"
 #include "primgrasp/error.h"
+#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin.h"
 #include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/primitive.h"
@@ -27,6 +30,9 @@ std::unique_ptr<Primitive> no_primitive(const nlohmann::json&) {
   return nullptr;
 }
 std::unique_ptr<RobotAdapter> no_robot(const nlohmann::json&) {
+  return nullptr;
+}
+std::unique_ptr<GraspStrategy> no_strategy(const nlohmann::json&) {
   return nullptr;
 }
 
@@ -69,10 +75,26 @@ const PluginDescriptor* gripper() {
   return &d;
 }
 
+// The paper's strategies by name, and a primitive type without a default strategy.
+const PluginDescriptor* strategy(const char* name, const char* serves) {
+  static std::vector<std::unique_ptr<PluginDescriptor>> made;
+  made.push_back(std::make_unique<PluginDescriptor>(
+      make_plugin_descriptor(name, "1.0.0", kOpenSchema, serves, &no_strategy)));
+  return made.back().get();
+}
+const PluginDescriptor* cone() {
+  static const PluginDescriptor d = make_plugin_descriptor("cone", "1.0.0", "{}", &no_primitive);
+  return &d;
+}
+
 class Config : public ::testing::Test {
  protected:
   void SetUp() override {
-    for (auto* d : {sphere(), cylinder(), box(), gripper()}) registry.add_static(d);
+    for (auto* d : {sphere(), cylinder(), box(), gripper(), cone()}) registry.add_static(d);
+    registry.add_static(strategy("sphere_paper", "sphere"));
+    registry.add_static(strategy("cylinder_paper", "cylinder"));
+    registry.add_static(strategy("box_paper", "box"));
+    registry.add_static(strategy("rim", "cylinder cone"));
   }
   std::string error_of(const std::string& yaml) {
     try {
@@ -120,7 +142,9 @@ TEST_F(Config, EveryDefaultEqualsOptionsH) {
   EXPECT_EQ(c.primitives, d.primitives);
   EXPECT_EQ(c.robot, d.robot);
   // Absent plugin subtrees get their schema's defaults.
-  ASSERT_EQ(c.plugin_configs.size(), 5u);  // 3 primitives, the robot, the segmenter
+  EXPECT_EQ(c.strategies, d.strategies);  // the paper's table for each type
+  // 3 primitives, their 3 strategies, the robot, the segmenter
+  ASSERT_EQ(c.plugin_configs.size(), 8u);
   EXPECT_DOUBLE_EQ(c.plugin_configs.at("sphere")["radius_max"].get<double>(), 0.2);
   EXPECT_EQ(c.plugin_configs.at("cylinder")["k"], 1);
   EXPECT_EQ(c.plugin_configs.at("box"), nlohmann::json::object());
@@ -181,7 +205,7 @@ parallel_gripper:
   EXPECT_EQ(c.selection.radius_factor, 1.1);
   EXPECT_EQ(c.selection.max_points, 900);
   EXPECT_EQ(c.primitives, (std::vector<std::string>{"box", "sphere"}));
-  EXPECT_EQ(c.plugin_configs.size(), 4u);  // cylinder is not configured
+  EXPECT_EQ(c.plugin_configs.size(), 6u);  // cylinder and cylinder_paper are not configured
   EXPECT_DOUBLE_EQ(c.plugin_configs.at("sphere")["radius_max"].get<double>(), 0.1);
   EXPECT_EQ(c.plugin_configs.at("sphere")["band"], nlohmann::json::array({0.0, 0.5}));
   EXPECT_DOUBLE_EQ(c.plugin_configs.at("parallel_gripper")["max_opening"].get<double>(), 0.12);
@@ -199,6 +223,44 @@ TEST_F(Config, RelativePluginPathsResolveAgainstTheConfigFile) {
   EXPECT_EQ(path[0], (dir / "plugins").lexically_normal().string());
   EXPECT_EQ(path[1], (dir / "../other").lexically_normal().string());
   std::filesystem::remove_all(dir);
+}
+
+// `strategies`: each primitive type gets the paper's table unless the file lists its own; each
+// listed strategy is loaded with its subtree, and every mistake names the key and the file.
+TEST_F(Config, StrategiesDefaultToThePapersTablesAndLoadTheirSubtrees) {
+  const DeploymentConfig d = load_config_string("primitives: [sphere, cylinder]\n", "d", registry);
+  EXPECT_EQ(d.strategies, (std::map<std::string, std::vector<std::string>>{
+                              {"sphere", {"sphere_paper"}}, {"cylinder", {"cylinder_paper"}}}));
+  EXPECT_EQ(d.plugin_configs.at("cylinder_paper"), nlohmann::json({{"k", 1}}));
+  const DeploymentConfig c = load_config_string(
+      "primitives: [cylinder, cone]\nstrategies:\n  cylinder: [rim, cylinder_paper]\n"
+      "  cone: [rim]\nrim:\n  k: 3\n",
+      "d", registry);
+  EXPECT_EQ(c.strategies.at("cylinder"), (std::vector<std::string>{"rim", "cylinder_paper"}));
+  EXPECT_EQ(c.plugin_configs.at("rim"), nlohmann::json({{"k", 3}}));
+  EXPECT_EQ(config_to_json(c)["strategies"]["cone"], nlohmann::json::array({"rim"}));
+}
+
+TEST_F(Config, StrategyMistakesNameTheKeyAndTheFile) {
+  EXPECT_EQ(error_of("strategies:\n  cylinder: [box_paper]\n"),
+            "`strategies.cylinder`: grasp strategy `box_paper` serves box, not cylinder, at "
+            "deploy.yaml:2");
+  EXPECT_EQ(error_of("primitives: [cone]\n")
+                .rfind("`strategies.cone`: expected a list of grasp "
+                       "strategy plugins for primitive `cone`",
+                       0),
+            0u)
+      << error_of("primitives: [cone]\n");
+  EXPECT_EQ(error_of("strategies:\n  wheel: [rim]\n"),
+            "`strategies.wheel`: expected a primitive type listed in `primitives`, got wheel, at "
+            "deploy.yaml:2");
+  const std::string unknown = error_of("strategies:\n  box: [no_such]\n");
+  EXPECT_EQ(unknown.rfind("`strategies.box`: unknown grasp strategy `no_such` (", 0), 0u)
+      << unknown;
+  EXPECT_NE(unknown.find("deploy.yaml:2"), std::string::npos) << unknown;
+  EXPECT_EQ(error_of("strategies:\n  box: []\n").rfind("`strategies.box`", 0), 0u);
+  EXPECT_EQ(error_of("strategies:\n  box: [box_paper, box_paper]\n").rfind("`strategies.box`", 0),
+            0u);
 }
 
 TEST_F(Config, SyntaxError) {
@@ -236,10 +298,10 @@ TEST_F(Config, UnknownCoreKey) {
   EXPECT_EQ(e.rfind("`clusterin`: unknown key (expected one of: clustering, collision, frame,", 0),
             0u)
       << e;
-  EXPECT_NE(
-      e.find("or a configured plugin: sphere, cylinder, box, parallel_gripper, euclidean), at "
-             "deploy.yaml:2"),
-      std::string::npos)
+  EXPECT_NE(e.find("or a configured plugin: sphere, cylinder, box, sphere_paper, cylinder_paper, "
+                   "box_paper, parallel_gripper, euclidean), at "
+                   "deploy.yaml:2"),
+            std::string::npos)
       << e;
   // A subtree for a plugin that is not configured is an unknown key too.
   EXPECT_EQ(

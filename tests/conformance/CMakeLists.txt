@@ -2,8 +2,13 @@
 # deliberately broken modules to show that each check catches what it is for.
 set(pg_broken_dir ${PROJECT_BINARY_DIR}/tests/conformance_plugins)
 set(pg_broken_targets)
-foreach(variant none nan_pose non_orthonormal left_handed far_grasps omega nondeterministic
-        throws bad_defaults stale_inliers silent made_and_missing)
+# Each variant a primitive; those that break a grasp rule (and the control) also as a grasp
+# strategy (BROKEN_STRATEGY_MODULE), the variants that break only the fit grasped by the
+# control's strategy, which serves them all.
+set(pg_fit_variants nondeterministic throws bad_defaults stale_inliers)
+set(pg_grasp_variants none nan_pose non_orthonormal left_handed far_grasps omega silent
+    made_and_missing undeclared_label)
+foreach(variant ${pg_grasp_variants} ${pg_fit_variants})
   string(TOUPPER ${variant} upper)
   set(target pg_conformance_broken_${variant})
   add_library(${target} MODULE broken/broken_primitive.cpp)
@@ -11,6 +16,23 @@ foreach(variant none nan_pose non_orthonormal left_handed far_grasps omega nonde
   target_link_libraries(${target} PRIVATE primgrasp_core)
   set_target_properties(${target} PROPERTIES PREFIX "" OUTPUT_NAME pg_primitive_broken_${variant}
     LIBRARY_OUTPUT_DIRECTORY ${pg_broken_dir})
+  list(APPEND pg_broken_targets ${target})
+endforeach()
+foreach(variant ${pg_grasp_variants})
+  string(TOUPPER ${variant} upper)
+  set(serves broken_${variant})
+  if(variant STREQUAL "none")
+    foreach(fit_variant ${pg_fit_variants})
+      string(APPEND serves " broken_${fit_variant}")
+    endforeach()
+  endif()
+  set(target pg_conformance_broken_strategy_${variant})
+  add_library(${target} MODULE broken/broken_primitive.cpp)
+  target_compile_definitions(${target} PRIVATE BROKEN_${upper} BROKEN_NAME="broken_${variant}"
+    BROKEN_SERVES="${serves}" BROKEN_STRATEGY_MODULE)
+  target_link_libraries(${target} PRIVATE primgrasp_core)
+  set_target_properties(${target} PROPERTIES PREFIX ""
+    OUTPUT_NAME pg_grasp_strategy_broken_${variant} LIBRARY_OUTPUT_DIRECTORY ${pg_broken_dir})
   list(APPEND pg_broken_targets ${target})
 endforeach()
 
@@ -27,7 +49,8 @@ foreach(variant none throws not_candidate twice merges nondeterministic)
 endforeach()
 
 set(pg_real_plugins pg_primitive_sphere pg_primitive_cylinder pg_primitive_box pg_robot_mico
-  pg_robot_parallel_gripper)
+  pg_robot_parallel_gripper
+  pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper)
 
 primgrasp_add_test(test_conformance SOURCES test_conformance.cpp
   LIBS primgrasp_conformance yaml-cpp LABELS conformance)
@@ -46,7 +69,9 @@ primgrasp_add_test(test_segmenter_kit SOURCES test_segmenter_kit.cpp
   LIBS primgrasp_conformance pg_segmenter_euclidean_impl pg_segmenter_lccp_impl LABELS conformance)
 target_compile_definitions(test_segmenter_kit PRIVATE PG_BROKEN_DIR="${pg_broken_dir}")
 add_dependencies(test_segmenter_kit pg_segmenter_euclidean pg_segmenter_lccp
-  pg_primitive_sphere pg_primitive_cylinder pg_primitive_box pg_robot_parallel_gripper
+  pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
+  pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
+  pg_robot_parallel_gripper
   ${pg_broken_segmenters})
 
 # ---- out of tree: install, build docs/examples/ellipsoid against the prefix, run it ----------

@@ -29,6 +29,30 @@ plugins:
     # A flat box seen from above shows a single face; the box plugin fits such a patch on
     # purpose (docs/primitives-box.md), so an ok fit is allowed if model and grasps are valid.
     degenerate_may_fit: [coplanar]
+  # The paper's grasp strategies, each on samples its primitive fits (the same shapes and
+  # tolerances as the primitive's entry above, which runs the same strategy by default).
+  - name: sphere_paper
+    kind: grasp_strategy
+    primitive: sphere
+    samples:
+      - {shape: sphere, center: [0.0, 0.0, 0.04], radius: 0.04}
+    tolerances: {grasp_distance: 0.005}
+  - name: cylinder_paper
+    kind: grasp_strategy
+    primitive: cylinder
+    samples:
+      - {shape: cylinder, center: [0.0, 0.0, 0.06], axis: [0, 0, 1], radius: 0.035, height: 0.12}
+      - {shape: cylinder, center: [0.05, 0.0, 0.03], axis: [1, 0, 0], radius: 0.03, height: 0.15, seed: 3}
+      # Wider than the gripper's 85 mm: the pinch row of Table III.
+      - {shape: cylinder, center: [0.0, 0.0, 0.05], axis: [0, 0, 1], radius: 0.06, height: 0.1}
+    tolerances: {grasp_distance: 0.12}
+  - name: box_paper
+    kind: grasp_strategy
+    primitive: box
+    samples:
+      - {shape: box, center: [0.0, 0.0, 0.1], size: [0.06, 0.095, 0.2]}
+    tolerances: {grasp_distance: 0.2}
+    degenerate_may_fit: [coplanar]
   - name: parallel_gripper
     kind: robot
   - name: mico

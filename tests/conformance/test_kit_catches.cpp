@@ -22,6 +22,19 @@ pt::PluginCase broken_case(const std::string& variant) {
   s.radius = 0.04;
   c.samples = {s};
   c.tolerances.grasp_distance = 0.005;  // g_p is the sphere's top, on the visible surface
+  // The variant's own strategy module when it breaks a grasp rule, else the control's.
+  const bool fit_only = variant == "nondeterministic" || variant == "throws" ||
+                        variant == "bad_defaults" || variant == "stale_inliers";
+  c.strategies = {fit_only ? std::string("broken_none") : c.name};
+  return c;
+}
+
+// The variant's grasp strategy, on the samples its primitive fits.
+pt::PluginCase broken_strategy_case(const std::string& variant) {
+  pt::PluginCase c = broken_case(variant);
+  c.kind = primgrasp::PluginKind::kGraspStrategy;
+  c.primitive = c.name;
+  c.strategies.clear();
   return c;
 }
 
@@ -55,6 +68,29 @@ TEST_F(KitCatches, ControlPassesEveryCheck) {
   for (const std::string& check : pt::check_names(primgrasp::PluginKind::kPrimitive)) {
     expect_passes("none", check);
   }
+}
+
+TEST_F(KitCatches, ControlStrategyPassesEveryCheck) {
+  for (const std::string& check : pt::check_names(primgrasp::PluginKind::kGraspStrategy)) {
+    const pt::CheckResult r = pt::run_check(*registry_, broken_strategy_case("none"), check);
+    EXPECT_TRUE(r.passed()) << "check '" << check << "' should pass:\n" << r.message();
+  }
+}
+
+TEST_F(KitCatches, StrategyMakesALabelItDoesNotDeclare) {
+  const pt::CheckResult r =
+      pt::run_check(*registry_, broken_strategy_case("undeclared_label"), "labels");
+  ASSERT_FALSE(r.passed());
+  EXPECT_NE(r.message().find("grasp 'top' is not among labels()"), std::string::npos)
+      << r.message();
+  EXPECT_TRUE(
+      pt::run_check(*registry_, broken_strategy_case("undeclared_label"), "samples").passed());
+}
+
+TEST_F(KitCatches, StrategyChecksCatchABadGrasp) {
+  const pt::CheckResult r = pt::run_check(*registry_, broken_strategy_case("nan_pose"), "samples");
+  ASSERT_FALSE(r.passed());
+  EXPECT_NE(r.message().find("pose is not finite"), std::string::npos) << r.message();
 }
 
 TEST_F(KitCatches, NanPose) {

@@ -1,6 +1,8 @@
 primgrasp_add_test(test_cylinder
   SOURCES test_cylinder.cpp
-  LIBS pg_primitive_cylinder_impl pg_robot_parallel_gripper_impl pg::valijson
+  LIBS pg_grasp_strategy_sphere_paper_impl pg_grasp_strategy_cylinder_paper_impl
+  pg_grasp_strategy_box_paper_impl
+  pg_primitive_cylinder_impl pg_robot_parallel_gripper_impl pg::valijson
   LABELS cylinder)
 # LoadsAsPlugin loads the module from the build tree.
 add_dependencies(test_cylinder pg_primitive_cylinder)
@@ -10,6 +12,7 @@ primgrasp_add_test(test_cylinder_scene
   LABELS cylinder)
 # The Detector loads the primitive and robot modules from the build tree.
 add_dependencies(test_cylinder_scene pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
+  pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
   pg_robot_parallel_gripper)
 # cylinder_residuals.h includes plugins/common (the in-tree plugins' shared helpers).
 target_include_directories(test_cylinder PRIVATE ${PROJECT_SOURCE_DIR}/plugins)

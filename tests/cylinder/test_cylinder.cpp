@@ -20,6 +20,7 @@
 #include "plugin_config_errors.h"
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
+#include "cylinder_paper.h"
 #include "primgrasp/grasp_strategy.h"
 #include "primgrasp/registry.h"
 #include "synthetic_clusters.h"
@@ -91,6 +92,7 @@ struct Worst {
 
 struct Fixture : ::testing::Test {
   std::unique_ptr<Primitive> cylinder = make_cylinder(nlohmann::json::object());
+  std::unique_ptr<GraspStrategy> strategy = make_cylinder_paper(nlohmann::json::object());
   std::unique_ptr<RobotAdapter> robot = make_parallel_gripper(nlohmann::json::object());
   FitContext context;
 };
@@ -295,7 +297,7 @@ TEST_F(CylinderTest, GraspsLateralIsTopOnly) {
   const Cluster c = sample_cylinder({0, 0, 0.034}, axis, 0.034, 0.12);
   const FitResult fit = cylinder->fit(c, context);
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  const std::vector<Grasp> g = cylinder->grasp_strategy().generate(fit.model, c, *robot).grasps;
+  const std::vector<Grasp> g = strategy->generate(fit.model, c, *robot).grasps;
   ASSERT_EQ(labels(g), (std::set<std::string>{"top"}));
   const Grasp& top = g.front();
   EXPECT_EQ(top.kind, GraspKind::kTop);
@@ -314,7 +316,7 @@ TEST_F(CylinderTest, GraspsUprightAreSideAndTop) {
   const Cluster c = sample_cylinder({0.01, 0, 0.06}, Eigen::Vector3d::UnitZ(), 0.034, 0.12);
   const FitResult fit = cylinder->fit(c, context);
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  const std::vector<Grasp> g = cylinder->grasp_strategy().generate(fit.model, c, *robot).grasps;
+  const std::vector<Grasp> g = strategy->generate(fit.model, c, *robot).grasps;
   ASSERT_EQ(labels(g), (std::set<std::string>{"side", "top"}));
   const Eigen::Vector3d c_c = fit.model.vec3("point");
   const double r = fit.model.scalar("radius"), h = fit.model.scalar("height");
@@ -340,7 +342,7 @@ TEST_F(CylinderTest, GraspsMugSideIsAwayFromHandle) {
     const Cluster c = mug(yaw, 0.0005);
     const FitResult fit = cylinder->fit(c, context);
     ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-    const std::vector<Grasp> g = cylinder->grasp_strategy().generate(fit.model, c, *robot).grasps;
+    const std::vector<Grasp> g = strategy->generate(fit.model, c, *robot).grasps;
     ASSERT_EQ(labels(g), (std::set<std::string>{"side_opposite_protrusion", "top"}));
     const Grasp* side = find_label(g, "side_opposite_protrusion");
     EXPECT_EQ(side->kind, GraspKind::kSide);
@@ -377,7 +379,7 @@ TEST_F(CylinderTest, GraspsWideUprightIsPinch) {
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
   EXPECT_NEAR(fit.model.scalar("radius"), 0.06, kRadiusTol);
   ASSERT_GT(fit.model.scalar("radius"), robot->max_opening() / 2);
-  const std::vector<Grasp> g = cylinder->grasp_strategy().generate(fit.model, c, *robot).grasps;
+  const std::vector<Grasp> g = strategy->generate(fit.model, c, *robot).grasps;
   ASSERT_EQ(labels(g), (std::set<std::string>{"pinch"}));
   const Grasp& pinch = g.front();
   EXPECT_EQ(pinch.kind, GraspKind::kPinch);
@@ -396,7 +398,7 @@ TEST_F(CylinderTest, WideUprightSaysWhySideAndTopAreMissing) {
   const Cluster c = bowl(Eigen::Vector3d::UnitZ(), {0, 0, 0.035});
   const FitResult fit = cylinder->fit(c, context);
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  const GraspSet set = cylinder->grasp_strategy().generate(fit.model, c, *robot);
+  const GraspSet set = strategy->generate(fit.model, c, *robot);
   ASSERT_EQ(set.missing.size(), 2u);
   char diameter[16];
   std::snprintf(diameter, sizeof diameter, "%.3f m", 2 * fit.model.scalar("radius"));
@@ -411,7 +413,7 @@ TEST_F(CylinderTest, WideUprightSaysWhySideAndTopAreMissing) {
   const Cluster narrow = sample_cylinder({0.01, 0, 0.06}, Eigen::Vector3d::UnitZ(), 0.034, 0.12);
   const FitResult ok = cylinder->fit(narrow, context);
   ASSERT_TRUE(ok.status.ok()) << ok.status.message;
-  EXPECT_TRUE(cylinder->grasp_strategy().generate(ok.model, narrow, *robot).missing.empty());
+  EXPECT_TRUE(strategy->generate(ok.model, narrow, *robot).missing.empty());
 }
 
 TEST_F(CylinderTest, GraspsWideLateralTopDoesNotFit) {
@@ -419,7 +421,7 @@ TEST_F(CylinderTest, GraspsWideLateralTopDoesNotFit) {
   const Cluster c = sample_cylinder({0, 0, 0.06}, axis, 0.06, 0.15);
   const FitResult fit = cylinder->fit(c, context);
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
-  const std::vector<Grasp> g = cylinder->grasp_strategy().generate(fit.model, c, *robot).grasps;
+  const std::vector<Grasp> g = strategy->generate(fit.model, c, *robot).grasps;
   ASSERT_EQ(labels(g), (std::set<std::string>{"top"}));
   EXPECT_FALSE(g.front().fits_gripper);
 }
@@ -469,7 +471,7 @@ TEST_F(CylinderTest, StrategyRejectsUnusableModel) {
   m.set("radius", std::vector<double>{0.03});
   m.set("height", std::vector<double>{0.1});
   m.set("upright", std::vector<double>{1});
-  const GraspSet set = cylinder->grasp_strategy().generate(m, Cluster{}, *robot);
+  const GraspSet set = strategy->generate(m, Cluster{}, *robot);
   EXPECT_TRUE(set.grasps.empty());
   ASSERT_EQ(set.missing.size(), 3u);  // side, top, pinch
   for (const MissingGrasp& g : set.missing) {
@@ -701,7 +703,6 @@ TEST(CylinderConfig, SchemaDefaultsMatchOptions) {
   EXPECT_EQ(from_schema.min_arc_deg, d.min_arc_deg);
   EXPECT_EQ(from_schema.normal_neighbors, d.normal_neighbors);
   EXPECT_EQ(from_schema.upright_max_tilt_deg, d.upright_max_tilt_deg);
-  EXPECT_EQ(from_schema.pinch_wall, d.pinch_wall);
   EXPECT_EQ(from_schema.protrusion.min_gap, d.protrusion.min_gap);
   EXPECT_EQ(from_schema.protrusion.max_reach, d.protrusion.max_reach);
   EXPECT_EQ(from_schema.protrusion.cluster_tolerance, d.protrusion.cluster_tolerance);
@@ -775,7 +776,8 @@ TEST(CylinderConfig, LoadsAsPlugin) {
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
   EXPECT_NEAR(fit.model.scalar("radius"), 0.034, kRadiusTol);
   const auto robot = make_parallel_gripper(nlohmann::json::object());
-  EXPECT_EQ(p->grasp_strategy().generate(fit.model, c, *robot).grasps.size(), 2u);  // side, top
+  const auto strategy = make_cylinder_paper(nlohmann::json::object());
+  EXPECT_EQ(strategy->generate(fit.model, c, *robot).grasps.size(), 2u);  // side, top
 }
 
 }  // namespace

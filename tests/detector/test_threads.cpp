@@ -205,9 +205,10 @@ TEST(DetectorThreads, AFitThatThrowsFailsTheDetectionWithAnyThreadCount) {
     PluginRegistry registry;
     registry.add_search_path(PG_BROKEN_DIR);
     // The seven clusters have 543-5946 points: the five below 3000 throw, the two above fit.
-    DeploymentConfig config =
-        load_config_string("primitives: [broken_throws]\nbroken_throws: {min_points: 3000}\n",
-                           "deploy.yaml", registry);
+    DeploymentConfig config = load_config_string(
+        "primitives: [broken_throws]\nbroken_throws: {min_points: 3000}\n"
+        "strategies: {broken_throws: [broken_none]}\n",
+        "deploy.yaml", registry);
     config.threads = threads;
     const Detector detector(config, registry);
     for (int frame = 0; frame < 2; ++frame) {

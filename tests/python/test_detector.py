@@ -68,6 +68,7 @@ def test_the_objects_carry_what_the_json_says(scene_pcd, scene_cli_json):
                 np.testing.assert_array_equal(getattr(grasp, name), g[name], err_msg=name)
             assert grasp.pose.shape == (4, 4) and grasp.g1.shape == (3,)
             assert grasp.fits_gripper == g["fits_gripper"] and grasp.score == g["score"]
+            assert grasp.strategy == g["strategy"]  # the plugin that made it (schema 1.4)
             assert grasp.collision == g["collision"]
 
 

@@ -12,6 +12,7 @@
 #include <yaml-cpp/yaml.h>
 
 #include "cylinder.h"
+#include "cylinder_paper.h"
 #include "mico.h"
 #include "parallel_gripper.h"
 #include "primgrasp/config.h"
@@ -208,12 +209,13 @@ TEST(RobotSwitch, StrategyLevelWithTheCylinderPlugin) {
                                                kCanRadius, kCanHeight);
   const CylinderOptions options = cylinder_options(cylinder_defaults());
   const FitResult fit = fit_cylinder(can, options, 1);
+  const CylinderGraspOptions grasping;  // cylinder_paper's defaults
   ASSERT_TRUE(fit.status.ok()) << fit.status.message;
   const auto mico = make_mico(nlohmann::json::object());
   const auto franka = make_parallel_gripper(file_settings("franka_hand"));
-  EXPECT_EQ(kinds(cylinder_grasps(fit.model, options, *mico).grasps),
+  EXPECT_EQ(kinds(cylinder_grasps(fit.model, grasping, *mico).grasps),
             (std::set<GraspKind>{GraspKind::kSide, GraspKind::kTop}));
-  EXPECT_EQ(kinds(cylinder_grasps(fit.model, options, *franka).grasps),
+  EXPECT_EQ(kinds(cylinder_grasps(fit.model, grasping, *franka).grasps),
             std::set<GraspKind>{GraspKind::kPinch});
 }
 

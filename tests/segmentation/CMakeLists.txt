@@ -17,4 +17,5 @@ primgrasp_add_test(test_euclidean_components SOURCES test_euclidean_components.c
 # Clouds cropped to a workspace box: the support plane of a narrow table patch.
 primgrasp_add_test(test_cropped SOURCES test_cropped.cpp LIBS primgrasp_core LABELS segmentation)
 add_dependencies(test_cropped pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
+  pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
   pg_robot_parallel_gripper pg_segmenter_euclidean pg_segmenter_lccp)

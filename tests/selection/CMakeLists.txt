@@ -13,6 +13,7 @@ target_include_directories(selection_delta_report PRIVATE ${PROJECT_SOURCE_DIR}/
 primgrasp_add_test(test_selection_real SOURCES test_selection_real.cpp
   LIBS primgrasp_core nlohmann_json::nlohmann_json Eigen3::Eigen LABELS selection)
 add_dependencies(test_selection_real pg_primitive_sphere pg_primitive_cylinder pg_primitive_box
+  pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
   pg_robot_parallel_gripper)
 
 # Not a test: per-point dump of one cluster's fits (diagnosis of the fit comparison).

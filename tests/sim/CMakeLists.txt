@@ -4,7 +4,9 @@ primgrasp_add_test(test_sim SOURCES test_sim.cpp LIBS pg_sim LABELS sim)
 # The hand-clearance test uses the strategies' arithmetic, plugins/common/support_clearance.h.
 target_include_directories(test_sim PRIVATE ${PROJECT_SOURCE_DIR}/plugins)
 add_dependencies(test_sim primgrasp primgrasp_sim pg_primitive_sphere pg_primitive_cylinder
-  pg_primitive_box pg_robot_parallel_gripper pg_robot_mico)
+  pg_primitive_box
+  pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
+  pg_robot_parallel_gripper pg_robot_mico)
 # The detection side never loads MuJoCo: neither the primgrasp command nor the core links it.
 add_test(NAME sim.primgrasp_does_not_link_mujoco
   COMMAND sh -c "ldd '$<TARGET_FILE:primgrasp>' '$<TARGET_FILE:primgrasp_core>' | grep -q mujoco && exit 1 || exit 0")

@@ -10,6 +10,7 @@
 #include "parallel_gripper.h"
 #include "primgrasp/error.h"
 #include "primgrasp/grasp_strategy.h"
+#include "sphere_paper.h"
 #include "jacobian_check.h"
 #include "plugin_config_errors.h"
 #include "sphere.h"
@@ -157,12 +158,12 @@ PrimitiveModel model_of(const Eigen::Vector3d& c, double r) {
 }
 
 TEST(SphereGrasps, FollowTableTwo) {
-  const auto sphere = make_sphere(nlohmann::json::object());
+  const auto sphere = make_sphere_paper(nlohmann::json::object());
   const auto robot = make_parallel_gripper(nlohmann::json::object());
   const double omega = robot->max_opening();
   const Eigen::Vector3d c(0.12, -0.05, 0.10);  // high above the table: nothing to clear
   const double r = 0.036;
-  const auto grasps = sphere->grasp_strategy().generate(model_of(c, r), Cluster{}, *robot).grasps;
+  const auto grasps = sphere->generate(model_of(c, r), Cluster{}, *robot).grasps;
   ASSERT_EQ(grasps.size(), 2u);
   EXPECT_EQ(grasps[0].label, "side");
   EXPECT_EQ(grasps[0].kind, GraspKind::kSide);
@@ -187,19 +188,17 @@ TEST(SphereGrasps, FollowTableTwo) {
 // ball would need 3.2 cm > 1 cm and stays at the equator. The 4 cm ball's top grasp stops its
 // fingertips above the table.
 TEST(SphereGrasps, ALowBallsGraspsRiseUntilTheHandClearsTheTable) {
-  const auto sphere = make_sphere(nlohmann::json::object());
+  const auto sphere = make_sphere_paper(nlohmann::json::object());
   const auto robot = make_parallel_gripper({{"palm_height", 0.08}});
   const HandVolume hand = robot->hand_volume();
-  const auto big =
-      sphere->grasp_strategy().generate(model_of({0, 0, 0.035}, 0.035), Cluster{}, *robot);
+  const auto big = sphere->generate(model_of({0, 0, 0.035}, 0.035), Cluster{}, *robot);
   ASSERT_EQ(big.grasps.size(), 2u);
   EXPECT_NEAR(big.grasps[0].g_p.z(), 0.04 + plugin_support::kSupportClearance, 1e-9);
   EXPECT_NEAR(big.grasps[0].g_p.y(), 0.035, 1e-12);
   EXPECT_NEAR(plugin_support::hand_bottom(hand, big.grasps[0].pose),
               plugin_support::kSupportClearance, 1e-9);
   EXPECT_NEAR(big.grasps[1].g_p.z(), 0.07, 1e-12);  // its tips end 2.5 cm above the table
-  const auto small =
-      sphere->grasp_strategy().generate(model_of({0, 0, 0.02}, 0.02), Cluster{}, *robot);
+  const auto small = sphere->generate(model_of({0, 0, 0.02}, 0.02), Cluster{}, *robot);
   ASSERT_EQ(small.grasps.size(), 2u);
   EXPECT_NEAR(small.grasps[0].g_p.z(), 0.02, 1e-12);
   EXPECT_NEAR(plugin_support::hand_bottom(hand, small.grasps[1].pose),
@@ -210,45 +209,43 @@ TEST(SphereGrasps, ALowBallsGraspsRiseUntilTheHandClearsTheTable) {
 // clear_support: false keeps Table II's positions on the same low ball (the paper's grasps); a
 // value that is not a boolean is a config error naming the key.
 TEST(SphereGrasps, ClearSupportOffKeepsTableTwosPositions) {
-  const auto sphere = make_sphere({{"clear_support", false}});
+  const auto sphere = make_sphere_paper({{"clear_support", false}});
   const auto robot = make_parallel_gripper({{"palm_height", 0.08}});
-  const auto set =
-      sphere->grasp_strategy().generate(model_of({0, 0, 0.035}, 0.035), Cluster{}, *robot);
+  const auto set = sphere->generate(model_of({0, 0, 0.035}, 0.035), Cluster{}, *robot);
   ASSERT_EQ(set.grasps.size(), 2u);
   EXPECT_NEAR(set.grasps[0].g_p.z(), 0.035, 1e-12);  // s_c + s_r y: the equator
   EXPECT_NEAR(set.grasps[0].g_p.y(), 0.035, 1e-12);
   EXPECT_NEAR(set.grasps[1].g_p.z(), 0.07, 1e-12);  // s_c + s_r z
   EXPECT_LT(plugin_support::hand_bottom(robot->hand_volume(), set.grasps[0].pose), 0.0);
   try {
-    make_sphere({{"clear_support", 1}});
+    make_sphere_paper({{"clear_support", 1}});
     FAIL() << "clear_support: 1 accepted";
   } catch (const ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("sphere.clear_support"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("sphere_paper.clear_support"), std::string::npos)
+        << e.what();
   }
 }
 
 TEST(SphereGrasps, TooWideForGripperStillReturnedButFlagged) {
-  const auto sphere = make_sphere(nlohmann::json::object());
+  const auto sphere = make_sphere_paper(nlohmann::json::object());
   const auto robot = make_parallel_gripper(nlohmann::json::object());
   const double r = 0.6 * robot->max_opening();  // 2 r > Omega
-  const auto grasps =
-      sphere->grasp_strategy().generate(model_of({0, 0, r}, r), Cluster{}, *robot).grasps;
+  const auto grasps = sphere->generate(model_of({0, 0, r}, r), Cluster{}, *robot).grasps;
   ASSERT_EQ(grasps.size(), 2u);
   for (const Grasp& g : grasps) EXPECT_FALSE(g.fits_gripper);
 }
 
 TEST(SphereGrasps, InvalidModelGivesNoGrasps) {
-  const auto sphere = make_sphere(nlohmann::json::object());
+  const auto sphere = make_sphere_paper(nlohmann::json::object());
   const auto robot = make_parallel_gripper(nlohmann::json::object());
-  const GraspSet none = sphere->grasp_strategy().generate(PrimitiveModel{}, Cluster{}, *robot);
+  const GraspSet none = sphere->generate(PrimitiveModel{}, Cluster{}, *robot);
   EXPECT_TRUE(none.grasps.empty());
   ASSERT_EQ(none.missing.size(), 2u);  // side and top, each saying why
   EXPECT_EQ(none.missing[0].label, "side");
   EXPECT_EQ(none.missing[1].label, "top");
   EXPECT_EQ(none.missing[1].reason, MissingGraspReason::kInvalidModel);
-  EXPECT_TRUE(sphere->grasp_strategy()
-                  .generate(model_of({0, 0, 0}, std::nan("")), Cluster{}, *robot)
-                  .grasps.empty());
+  EXPECT_TRUE(
+      sphere->generate(model_of({0, 0, 0}, std::nan("")), Cluster{}, *robot).grasps.empty());
 }
 
 TEST(SphereConfig, DefaultsAndErrors) {
@@ -267,8 +264,8 @@ TEST(SphereConfig, DefaultsAndErrors) {
   // Unknown keys and values out of range: the schema, where the subtree is loaded.
   const std::string head = "primitives: [sphere]\nsphere:\n";
   EXPECT_EQ(testing::config_error(head + "  radius: 0.1\n", sphere_descriptor()),
-            "`sphere.radius`: unknown key (expected one of: band, clear_support, min_inlier_ratio, "
-            "radius_max, radius_min, ransac), at deploy.yaml:3");
+            "`sphere.radius`: unknown key (expected one of: band, min_inlier_ratio, radius_max, "
+            "radius_min, ransac), at deploy.yaml:3");
   EXPECT_EQ(testing::config_error(head + "  ransac:\n    max_iterations: 0\n", sphere_descriptor()),
             "`sphere.ransac.max_iterations`: expected an integer >= 1 and <= 1000000, got 0, at "
             "deploy.yaml:4");

@@ -34,6 +34,12 @@ struct DeploymentConfig {
   // default) runs them in order on the caller's thread. Results do not depend on it.
   int threads = 1;
   std::vector<std::string> primitives{"sphere", "cylinder", "box"};  // primitive plugins, by name
+  // Per primitive type (each of `primitives`), the grasp strategy plugins that make its grasps,
+  // run in this order (docs/config.md, `strategies`). A type the file leaves out takes its
+  // default: the paper's table (sphere_paper, cylinder_paper, box_paper); a type without a
+  // default must be listed.
+  std::map<std::string, std::vector<std::string>> strategies{
+      {"sphere", {"sphere_paper"}}, {"cylinder", {"cylinder_paper"}}, {"box", {"box_paper"}}};
   std::string robot = "parallel_gripper";  // robot adapter plugin, by name
   std::string segmenter = "euclidean";     // segmenter plugin, by name (primgrasp/segmenter.h)
   // The gripper file that `robot` named (docs/robots.md), else empty. When set, `robot` holds

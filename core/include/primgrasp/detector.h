@@ -19,11 +19,13 @@ class PluginRegistry;
 //   3. Euclidean clusters of the points above it, in the workspace
 //   4. per cluster: radius outlier removal, MLS smoothing
 //   5. per cluster: surface variation and Delta (Eq. 1-5), the primitive whose band holds it
-//   6. that primitive's fit (Sec. IV-B) and grasp strategy (Tables II-IV) with the robot adapter
+//   6. that primitive's fit (Sec. IV-B), then the grasp strategies the config lists for its
+//      type (by default the paper's table, II-IV) with the robot adapter
 class PRIMGRASP_EXPORT Detector {
  public:
-  // Loads the configured plugins from `registry`. Throws ConfigError (e.g. primitive bands
-  // that overlap or leave a gap) or PluginError.
+  // Loads the configured plugins from `registry`. Throws ConfigError (primitive bands that
+  // overlap or leave a gap; two strategies of one type that make the same semantic group) or
+  // PluginError.
   Detector(const DeploymentConfig& config, const PluginRegistry& registry);
   ~Detector();
   Detector(Detector&&) noexcept;
@@ -37,6 +39,13 @@ class PRIMGRASP_EXPORT Detector {
   // whose camera moves (a tf2 lookup per cloud, hosts/ros) passes each cloud's camera_to_base.
   Detection detect(const PointCloud& cloud, const std::string& source_path,
                    const FrameOptions& frame) const;
+
+  // The grasps of `model` (a model of a configured primitive type, fitted on `cluster`; base
+  // frame): what detect() runs per object. Each configured strategy of model.type in order, its
+  // grasps and missing groups appended and named by Grasp::strategy / MissingGrasp::strategy.
+  // Empty when no strategy serves model.type. For hosts that grasp models of their own (the
+  // evaluation's ideal models).
+  GraspSet grasps(const PrimitiveModel& model, const Cluster& cluster) const;
 
   const DeploymentConfig& config() const;
 

@@ -14,8 +14,8 @@ namespace primgrasp {
 
 // The version detection_to_json writes; detection_from_json reads it and every earlier one
 // (kDetectionSchemaVersionsRead; docs/cli.md lists what each added).
-inline constexpr const char* kDetectionSchemaVersion = "1.3";
-inline constexpr const char* kDetectionSchemaVersionsRead[] = {"1.0", "1.1", "1.2", "1.3"};
+inline constexpr const char* kDetectionSchemaVersion = "1.4";
+inline constexpr const char* kDetectionSchemaVersionsRead[] = {"1.0", "1.1", "1.2", "1.3", "1.4"};
 
 struct DetectionJsonOptions {
   bool indices = false;       // each object's `indices` into the input cloud

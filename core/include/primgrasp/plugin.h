@@ -28,18 +28,20 @@ class Primitive;
 class RobotAdapter;
 class IntentScorer;
 class Segmenter;
+class GraspStrategy;
 
 // The version of this ABI; a plugin built against another is refused. CHANGELOG.md lists what
 // each version changed.
-inline constexpr std::uint32_t kPluginAbiVersion = 8;
+inline constexpr std::uint32_t kPluginAbiVersion = 9;
 
 enum class PluginKind : std::uint32_t {
   kPrimitive = 1,
   kRobotAdapter = 2,
   kIntentScorer = 3,
   kSegmenter = 4,
+  kGraspStrategy = 5,
 };
-// "primitive", "robot", "intent_scorer", "segmenter"
+// "primitive", "robot", "intent_scorer", "segmenter", "grasp_strategy"
 PRIMGRASP_EXPORT const char* to_string(PluginKind kind);
 
 // Factories take the plugin's config subtree, already validated against `config_schema` with
@@ -48,6 +50,7 @@ using PrimitiveFactory = std::unique_ptr<Primitive> (*)(const nlohmann::json& co
 using RobotAdapterFactory = std::unique_ptr<RobotAdapter> (*)(const nlohmann::json& config);
 using IntentScorerFactory = std::unique_ptr<IntentScorer> (*)(const nlohmann::json& config);
 using SegmenterFactory = std::unique_ptr<Segmenter> (*)(const nlohmann::json& config);
+using GraspStrategyFactory = std::unique_ptr<GraspStrategy> (*)(const nlohmann::json& config);
 
 struct PluginDescriptor {
   std::uint32_t abi_version = kPluginAbiVersion;
@@ -59,8 +62,13 @@ struct PluginDescriptor {
   RobotAdapterFactory make_robot_adapter = nullptr;  // set iff kind == kRobotAdapter
   bool thread_safe = true;                           // const calls may run concurrently
   // Last, so that existing aggregate initialisers of the fields above stay valid.
-  IntentScorerFactory make_intent_scorer = nullptr;  // set iff kind == kIntentScorer
-  SegmenterFactory make_segmenter = nullptr;         // set iff kind == kSegmenter
+  IntentScorerFactory make_intent_scorer = nullptr;    // set iff kind == kIntentScorer
+  SegmenterFactory make_segmenter = nullptr;           // set iff kind == kSegmenter
+  GraspStrategyFactory make_grasp_strategy = nullptr;  // set iff kind == kGraspStrategy
+  // kGraspStrategy only: the primitive types (Primitive::type()) whose models the strategy
+  // takes, separated by single spaces, each [a-z0-9_]+ ("cylinder", "box cylinder"); at least
+  // one. Empty for the other kinds.
+  const char* serves = "";
 };
 
 }  // namespace primgrasp

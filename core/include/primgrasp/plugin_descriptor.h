@@ -70,4 +70,17 @@ constexpr PluginDescriptor make_plugin_descriptor(const char* name, const char* 
   return d;
 }
 
+// A grasp strategy also names the primitive types it serves: `serves` as in PluginDescriptor
+// ("cylinder", or "box cylinder").
+constexpr PluginDescriptor make_plugin_descriptor(const char* name, const char* version,
+                                                  const char* config_schema, const char* serves,
+                                                  GraspStrategyFactory make_grasp_strategy,
+                                                  bool thread_safe = true) {
+  PluginDescriptor d = detail::descriptor_fields(PluginKind::kGraspStrategy, name, version,
+                                                 config_schema, thread_safe);
+  d.serves = serves;
+  d.make_grasp_strategy = make_grasp_strategy;
+  return d;
+}
+
 }  // namespace primgrasp

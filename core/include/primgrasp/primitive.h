@@ -1,4 +1,4 @@
-// primgrasp/primitive.h -- a geometric primitive: its Delta band, its fit, its grasps.
+// primgrasp/primitive.h -- a geometric primitive: its Delta band and its fit.
 #pragma once
 
 #include <cstdint>
@@ -12,8 +12,6 @@
 
 namespace primgrasp {
 
-class GraspStrategy;
-
 struct FitContext {
   std::uint64_t seed = 42;  // RANSAC seed: the same seed and cluster give the same model
   // True when the fit is only a candidate of selection.method `compare`: it is scored by its
@@ -22,7 +20,8 @@ struct FitContext {
   bool for_comparison = false;
 };
 
-// A primitive plugin (sphere, cylinder, box, ...).
+// A primitive plugin (sphere, cylinder, box, ...). It only fits: the grasps on its models come
+// from the grasp strategy plugins that serve its type (primgrasp/grasp_strategy.h).
 //
 // Selection (Sec. IV-A): the core computes Delta (Eq. 5) for a cluster and picks the primitive
 // whose band() contains it. The bands of all loaded primitives must tile [0, 1] without overlap
@@ -37,8 +36,6 @@ class PRIMGRASP_EXPORT Primitive {
   virtual ~Primitive();
   virtual const std::string& type() const = 0;
   virtual Band band() const = 0;
-  // The grasp strategy for this primitive's models; lives as long as the primitive.
-  virtual const GraspStrategy& grasp_strategy() const = 0;
 
   // The fit (Sec. IV-B), written into `out`:
   // - `cluster.points` are in the base frame, metres, finite. The cluster may be degenerate

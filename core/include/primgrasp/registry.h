@@ -4,9 +4,8 @@
 // config), then each directory of the PRIMGRASP_PLUGIN_PATH environment variable (':'
 // separated), then the default directory next to the core library (lib/primgrasp/plugins, both
 // in the build tree and under an install prefix). A plugin named NAME of kind KIND lives in a
-// file `pg_<KIND>_<NAME>.so` (KIND = primitive | robot | intent_scorer |
-// segmenter); the first match on the
-// path wins.
+// file `pg_<KIND>_<NAME>.so` (KIND = primitive | robot | intent_scorer | segmenter |
+// grasp_strategy); the first match on the path wins.
 //
 // Every instance returned by create_*() keeps its shared object loaded for as long as it lives.
 #pragma once
@@ -31,6 +30,7 @@ struct PluginInfo {
   std::string file;           // absolute path, or "<static>"
   std::string config_schema;  // JSON Schema text
   bool thread_safe = true;
+  std::vector<std::string> serves;  // grasp_strategy: the primitive types it serves, in order
 };
 
 class PRIMGRASP_EXPORT PluginRegistry {
@@ -68,9 +68,12 @@ class PRIMGRASP_EXPORT PluginRegistry {
                                                      const nlohmann::json& config) const;
   std::shared_ptr<Segmenter> create_segmenter(const std::string& name,
                                               const nlohmann::json& config) const;
+  std::shared_ptr<GraspStrategy> create_grasp_strategy(const std::string& name,
+                                                       const nlohmann::json& config) const;
 
   // Loads one file and checks its descriptor: entry point present, ABI version, a known kind,
-  // a valid name and the factory of its kind. Throws PluginError naming the file and versions.
+  // a valid name, the factory of its kind and, for a grasp strategy, the types it serves. Throws
+  // PluginError naming the file and versions.
   static PluginInfo inspect(const std::string& file);
 
  private:

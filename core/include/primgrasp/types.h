@@ -142,6 +142,7 @@ struct Grasp {
   bool fits_gripper = true;  // object_width within the gripper's opening range
   double score = 1.0;        // in [0, 1]; 1 when the strategy does not rank its grasps
   GraspCollision collision;
+  std::string strategy;  // the grasp strategy plugin that made it (empty in a schema < 1.4 file)
 };
 
 // Why a grasp strategy did not produce a grasp group it considered for a model. The codes are
@@ -168,6 +169,9 @@ struct MissingGrasp {
   std::string label;  // the semantic group, as a Grasp's label would be ("top", "side", ...)
   MissingGraspReason reason = MissingGraspReason::kOther;
   std::string message;  // one line for people, with the figures (m, degrees)
+  // The grasp strategy plugin that considered it (empty: schema < 1.4). Initialised so that
+  // {label, reason, message} stays a complete aggregate initialiser.
+  std::string strategy = {};
 };
 
 // What GraspStrategy::generate returns: the grasps made, at most one per group, and the groups
@@ -205,11 +209,12 @@ struct DetectedObject {
   std::optional<PrimitiveModel> primitive;  // absent when no primitive was fitted
   std::string no_primitive_reason;          // non-empty exactly when `primitive` is absent
   std::vector<Grasp> grasps;
-  // The grasp groups the strategy considered and did not make, with why (empty when it made
+  // The grasp groups the strategies considered and did not make, with why (empty when they made
   // every one, or when there is no primitive: no_primitive_reason says why then).
   std::vector<MissingGrasp> missing_grasps;
   // Indices into `grasps`, best first (docs/frames.md, "Grasp order"): collision-free grasps
-  // that fit the gripper first, then by the strategy's order; a robot takes the first.
+  // that fit the gripper first, then in the order the strategies made them (the config's
+  // order of strategies, then each strategy's own); a robot takes the first.
   std::vector<int> grasp_order;
 };
 

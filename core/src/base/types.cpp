@@ -154,6 +154,8 @@ const char* to_string(PluginKind kind) {
       return "intent_scorer";
     case PluginKind::kSegmenter:
       return "segmenter";
+    case PluginKind::kGraspStrategy:
+      return "grasp_strategy";
   }
   return "unknown";
 }

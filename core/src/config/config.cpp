@@ -168,8 +168,16 @@ void apply_core(const json& j, DeploymentConfig& c) {
   c.collision.margin = co["margin"].get<double>();
   c.collision.min_points = co["min_points"].get<int>();
   c.primitives = j["primitives"].get<std::vector<std::string>>();
+  c.strategies = j["strategies"].get<std::map<std::string, std::vector<std::string>>>();
   c.robot = j["robot"].get<std::string>();
   c.segmenter = j["segmenter"].get<std::string>();
+}
+
+// The paper's table for a primitive type (Tables II-IV), or "" when it has none.
+std::string default_strategy(const std::string& type) {
+  const DeploymentConfig defaults;
+  const auto it = defaults.strategies.find(type);
+  return it == defaults.strategies.end() ? std::string() : it->second.front();
 }
 
 // Plugin names as written (before validation), to tell plugin subtrees from unknown keys.
@@ -270,6 +278,13 @@ void load_gripper_file(const std::string& file, const YAML::Node& root, const st
 std::vector<std::string> configured_plugin_names(const YAML::Node& root) {
   const DeploymentConfig defaults;
   std::vector<std::string> names = names_in(child(root, "primitives"), defaults.primitives);
+  const std::vector<std::string> types = names;
+  const YAML::Node strategies = child(root, "strategies");
+  for (const std::string& type : types) {
+    const YAML::Node listed = child(strategies, type);
+    const std::vector<std::string> more = names_in(listed, {default_strategy(type)});
+    names.insert(names.end(), more.begin(), more.end());
+  }
   for (const char* key : {"robot", "segmenter"}) {
     const std::string fallback = key == std::string("robot") ? defaults.robot : defaults.segmenter;
     const std::vector<std::string> more = names_in(child(root, key), {fallback});
@@ -338,6 +353,22 @@ class PluginSubtrees {
                                   : config::validate_yaml(subtree, *schema, source_, name);
   }
 
+  // A grasp strategy listed under `key` (strategies.<type>); loaded once however often listed.
+  PluginInfo load_strategy(const std::string& name, const std::string& key) {
+    PluginInfo info;
+    try {
+      info = registry_.find(PluginKind::kGraspStrategy, name);
+    } catch (const PluginError& e) {
+      const YAML::Node listed = nearest(root_, {"strategies"});
+      throw ConfigError(
+          "`" + key + "`: unknown grasp strategy `" + name + "` (" + e.what() + "), " +
+          (child(root_, "strategies").IsDefined() ? "at " + config::location(listed, source_)
+                                                  : std::string("by default, in ") + source_));
+    }
+    if (!c_.plugin_configs.count(name)) load(PluginKind::kGraspStrategy, name, "strategies");
+    return info;
+  }
+
   // `robot` names a robot plugin, or else a shipped gripper file (docs/robots.md).
   void robot() {
     const std::string gripper = find_gripper_file(registry_, c_.robot);
@@ -368,6 +399,56 @@ class PluginSubtrees {
   PluginRegistry& registry_;
   DeploymentConfig& c_;
 };
+
+// `strategies` (docs/config.md): each listed type is a configured primitive, each primitive
+// gets the paper's table when the file lists none for it (an error when it has no default),
+// and each strategy serves the type it is listed for. Then each strategy's subtree is loaded.
+void check_strategy_types(const YAML::Node& root, const std::string& source, DeploymentConfig& c) {
+  for (const auto& [type, names] : c.strategies) {
+    if (std::find(c.primitives.begin(), c.primitives.end(), type) == c.primitives.end()) {
+      fail("strategies." + type, "expected a primitive type listed in `primitives`, got " + type,
+           nearest(root, {"strategies", type.c_str()}), source);
+    }
+  }
+  for (const std::string& type : c.primitives) {
+    if (c.strategies.count(type)) continue;
+    const std::string fallback = default_strategy(type);
+    if (fallback.empty()) {
+      fail("strategies." + type,
+           "expected a list of grasp strategy plugins for primitive `" + type +
+               "` (it has no default strategy), got none",
+           nearest(root, {"strategies"}), source);
+    }
+    c.strategies[type] = {fallback};
+  }
+}
+
+void load_strategies(const YAML::Node& root, const std::string& source, PluginSubtrees& plugins,
+                     DeploymentConfig& c) {
+  check_strategy_types(root, source, c);
+  std::vector<std::string> loaded;
+  for (const auto& [type, names] : c.strategies) {
+    const std::string key = "strategies." + type;
+    for (const std::string& name : names) {
+      const YAML::Node at = nearest(root, {"strategies", type.c_str()});
+      const bool again = std::find(loaded.begin(), loaded.end(), name) != loaded.end();
+      if (!again && c.plugin_configs.count(name)) {
+        fail(key,
+             "expected a name different from every other plugin's (each names a config "
+             "subtree), got " +
+                 name,
+             at, source);
+      }
+      const PluginInfo info = plugins.load_strategy(name, key);
+      if (std::find(info.serves.begin(), info.serves.end(), type) == info.serves.end()) {
+        std::string serves;
+        for (const std::string& t : info.serves) serves += (serves.empty() ? "" : ", ") + t;
+        fail(key, "grasp strategy `" + name + "` serves " + serves + ", not " + type, at, source);
+      }
+      if (!again) loaded.push_back(name);
+    }
+  }
+}
 
 DeploymentConfig load(const YAML::Node& doc, const std::string& source,
                       const std::filesystem::path& base_dir, PluginRegistry& registry) {
@@ -402,6 +483,7 @@ DeploymentConfig load(const YAML::Node& doc, const std::string& source,
          nearest(root, {"robot"}), source);
   }
   plugins.robot();
+  load_strategies(root, source, plugins, c);
   return c;
 }
 
@@ -509,7 +591,13 @@ std::string default_config_yaml(PluginRegistry& registry) {
       comment(out, "Plugin `" + name + "` is left out: " + e.what(), "");
     }
   };
-  for (const json& p : core["primitives"]) plugin(PluginKind::kPrimitive, p.get<std::string>());
+  std::vector<std::string> strategies;
+  for (const json& p : core["primitives"]) {
+    plugin(PluginKind::kPrimitive, p.get<std::string>());
+    const std::string s = default_strategy(p.get<std::string>());
+    if (!s.empty()) strategies.push_back(s);
+  }
+  for (const std::string& s : strategies) plugin(PluginKind::kGraspStrategy, s);
   plugin(PluginKind::kRobotAdapter, core["robot"].get<std::string>());
   plugin(PluginKind::kSegmenter, core["segmenter"].get<std::string>());
   return out.str();
@@ -590,6 +678,7 @@ json config_to_json(const DeploymentConfig& config) {
   j["frame"] = frame_json(config.frame);
   j["selection"] = selection_json(config.selection);
   j["primitives"] = config.primitives;
+  j["strategies"] = config.strategies;
   j["robot"] = config.robot;
   for (const auto& [name, subtree] : config.plugin_configs) j[name] = subtree;
   return j;

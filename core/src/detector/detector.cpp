@@ -4,6 +4,8 @@
 #include <atomic>
 #include <chrono>
 #include <exception>
+#include <iterator>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -69,6 +71,9 @@ struct Detector::Impl {
   std::vector<std::shared_ptr<Primitive>> primitives;  // in config order
   std::vector<std::pair<std::string, Band>> bands;     // same order
   std::vector<std::string> fit_stage;                  // same order: "fit_" + type
+  // Per primitive type, its grasp strategies in config order, with their plugin names.
+  std::map<std::string, std::vector<std::pair<std::string, std::shared_ptr<GraspStrategy>>>>
+      strategies;
   std::shared_ptr<RobotAdapter> robot;
   std::shared_ptr<Segmenter> segmenter;
   std::shared_ptr<const Provenance> provenance;  // given to every Detection
@@ -232,12 +237,57 @@ struct Detector::Impl {
       return;
     }
     const auto t0 = Clock::now();
-    GraspSet made = primitive.grasp_strategy().generate(fit.model, cluster, *robot);
+    GraspSet made = grasps(fit.model, cluster);
     object.grasps = std::move(made.grasps);
     object.missing_grasps = std::move(made.missing);
     add_time(timings, "grasps", ms_since(t0));
     to_input_indices(cluster, fit.model);
     object.primitive = std::move(fit.model);
+  }
+
+  // The strategies of `strategies` (config.h), created per configured primitive type; two
+  // strategies of one type whose labels overlap are a ConfigError naming the type, both
+  // strategies and the label. (load_config has checked the rest: every type listed.)
+  void load_strategies(const PluginRegistry& registry) {
+    std::map<std::string, std::shared_ptr<GraspStrategy>> made;  // one instance per plugin
+    for (const auto& [type, names] : config.strategies) {
+      const auto& p = config.primitives;
+      if (std::find(p.begin(), p.end(), type) == p.end()) continue;  // no such objects
+      std::map<std::string, std::string> owner;                      // label -> strategy
+      for (const std::string& name : names) {
+        std::shared_ptr<GraspStrategy>& s = made[name];
+        if (!s) s = registry.create_grasp_strategy(name, plugin_config(config, name));
+        for (const std::string& label : s->labels(type)) {
+          const auto [at, fresh] = owner.emplace(label, name);
+          if (!fresh) {
+            throw ConfigError("`strategies." + type + "`: grasp strategies `" + at->second +
+                              "` and `" + name + "` both make the group '" + label + "' for a " +
+                              type + ", expected each group from one strategy, at " +
+                              config.source);
+          }
+        }
+        strategies[type].emplace_back(name, s);
+      }
+    }
+  }
+
+  // Each strategy of model.type in order, its grasps and missing groups named after it. One
+  // strategy's set is returned as it made it (no copy, no allocation beyond its own).
+  GraspSet grasps(const PrimitiveModel& model, const Cluster& cluster) const {
+    GraspSet out;
+    const auto it = strategies.find(model.type);
+    if (it == strategies.end()) return out;
+    for (const auto& [name, strategy] : it->second) {
+      GraspSet made = strategy->generate(model, cluster, *robot);
+      for (Grasp& g : made.grasps) g.strategy = name;
+      for (MissingGrasp& m : made.missing) m.strategy = name;
+      if (it->second.size() == 1) return made;
+      out.grasps.insert(out.grasps.end(), std::make_move_iterator(made.grasps.begin()),
+                        std::make_move_iterator(made.grasps.end()));
+      out.missing.insert(out.missing.end(), std::make_move_iterator(made.missing.begin()),
+                         std::make_move_iterator(made.missing.end()));
+    }
+    return out;
   }
 
   // One of detect()'s work items (below).
@@ -291,6 +341,7 @@ Detector::Detector(const DeploymentConfig& config, const PluginRegistry& registr
     impl_->primitives.push_back(std::move(p));
   }
   if (!impl_->bands.empty()) internal::check_bands(impl_->bands);  // Table I: a tiling of [0, 1]
+  impl_->load_strategies(registry);
   impl_->robot = registry.create_robot_adapter(config.robot, plugin_config(config, config.robot));
   impl_->segmenter =
       registry.create_segmenter(config.segmenter, plugin_config(config, config.segmenter));
@@ -300,6 +351,10 @@ Detector::Detector(const DeploymentConfig& config, const PluginRegistry& registr
 Detector::~Detector() = default;
 Detector::Detector(Detector&&) noexcept = default;
 Detector& Detector::operator=(Detector&&) noexcept = default;
+
+GraspSet Detector::grasps(const PrimitiveModel& model, const Cluster& cluster) const {
+  return impl_->grasps(model, cluster);
+}
 
 const DeploymentConfig& Detector::config() const {
   return impl_->config;

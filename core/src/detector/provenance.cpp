@@ -1,8 +1,10 @@
 #include "detector/provenance.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
@@ -64,6 +66,16 @@ std::shared_ptr<const Provenance> describe(const DeploymentConfig& config,
   p->version = library_version();
   for (const std::string& name : config.primitives) {
     p->plugins.push_back(use_of(registry.find(PluginKind::kPrimitive, name)));
+  }
+  std::vector<std::string> strategies;  // each once, in the order of their first use
+  for (const auto& [type, names] : config.strategies) {
+    const auto& prims = config.primitives;
+    if (std::find(prims.begin(), prims.end(), type) == prims.end()) continue;  // not loaded
+    for (const std::string& name : names) {
+      if (std::find(strategies.begin(), strategies.end(), name) != strategies.end()) continue;
+      strategies.push_back(name);
+      p->plugins.push_back(use_of(registry.find(PluginKind::kGraspStrategy, name)));
+    }
   }
   const PluginInfo robot_info = registry.find(PluginKind::kRobotAdapter, config.robot);
   p->plugins.push_back(use_of(robot_info));

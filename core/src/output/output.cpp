@@ -64,6 +64,7 @@ json grasp_json(const Grasp& g) {
   j["fits_gripper"] = g.fits_gripper;
   j["score"] = number(g.score);
   if (g.collision.checked) j["collision"] = collision_json(g.collision);
+  if (!g.strategy.empty()) j["strategy"] = g.strategy;  // schema 1.4
   return j;
 }
 
@@ -197,8 +198,9 @@ json object_json(const DetectedObject& o, bool with_indices) {
   if (o.primitive) {  // without one, no_primitive_reason says why there is no grasp
     json missing = json::array();
     for (const MissingGrasp& m : o.missing_grasps) {
-      missing.push_back(
-          {{"label", m.label}, {"reason", to_string(m.reason)}, {"message", m.message}});
+      json entry{{"label", m.label}, {"reason", to_string(m.reason)}, {"message", m.message}};
+      if (!m.strategy.empty()) entry["strategy"] = m.strategy;  // schema 1.4
+      missing.push_back(std::move(entry));
     }
     obj["missing_grasps"] = std::move(missing);
   }

@@ -141,6 +141,7 @@ class Reader {
     }
     if (g.contains("score")) out.score = number(g["score"], join(p, "score"), true);
     if (g.contains("collision")) out.collision = collision(g["collision"], join(p, "collision"));
+    if (g.contains("strategy")) out.strategy = string(g["strategy"], join(p, "strategy"));
     return out;
   }
 
@@ -197,6 +198,7 @@ class Reader {
              &reason);
       }
       g.message = string(at(m[i], k, "message"), join(k, "message"));
+      if (m[i].contains("strategy")) g.strategy = string(m[i]["strategy"], join(k, "strategy"));
       out.push_back(std::move(g));
     }
     return out;

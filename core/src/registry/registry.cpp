@@ -20,6 +20,7 @@
 #include "primgrasp/intent_scorer.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/robot_adapter.h"
+#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/segmenter.h"
 
 namespace primgrasp {
@@ -40,7 +41,25 @@ bool valid_name(const char* name) {
 
 bool known_kind(PluginKind kind) {
   return kind == PluginKind::kPrimitive || kind == PluginKind::kRobotAdapter ||
-         kind == PluginKind::kIntentScorer || kind == PluginKind::kSegmenter;
+         kind == PluginKind::kIntentScorer || kind == PluginKind::kSegmenter ||
+         kind == PluginKind::kGraspStrategy;
+}
+
+// A grasp strategy's `serves`: one or more [a-z0-9_]+ names separated by single spaces.
+bool parse_serves(const char* serves, std::vector<std::string>& types) {
+  types.clear();
+  if (serves == nullptr) return false;
+  std::string word;
+  for (const char* c = serves;; ++c) {
+    if (*c == ' ' || *c == '\0') {
+      if (word.empty() || !valid_name(word.c_str())) return false;
+      types.push_back(word);
+      word.clear();
+      if (*c == '\0') return true;
+    } else {
+      word += *c;
+    }
+  }
 }
 
 std::string file_name(PluginKind kind, const std::string& name) {
@@ -58,8 +77,9 @@ bool parse_file_name(const fs::path& file, Expected* out) {
   if (base.size() < 3 || base.compare(base.size() - 3, 3, ".so") != 0) return false;
   const std::string stem = base.substr(0, base.size() - 3);
   // intent_scorer before anything shorter that could be its prefix.
-  for (PluginKind kind : {PluginKind::kIntentScorer, PluginKind::kPrimitive,
-                          PluginKind::kRobotAdapter, PluginKind::kSegmenter}) {
+  for (PluginKind kind :
+       {PluginKind::kIntentScorer, PluginKind::kPrimitive, PluginKind::kRobotAdapter,
+        PluginKind::kSegmenter, PluginKind::kGraspStrategy}) {
     const std::string prefix = std::string("pg_") + to_string(kind) + "_";
     if (stem.size() > prefix.size() && stem.compare(0, prefix.size(), prefix) == 0) {
       out->kind = kind;
@@ -85,7 +105,8 @@ PluginInfo check_descriptor(const PluginDescriptor* d, const std::string& where,
   }
   if (!known_kind(d->kind)) {
     refuse(where, "unknown plugin kind " + std::to_string(static_cast<std::uint32_t>(d->kind)) +
-                      ", expected 1 (primitive), 2 (robot), 3 (intent_scorer) or 4 (segmenter)");
+                      ", expected 1 (primitive), 2 (robot), 3 (intent_scorer), 4 (segmenter) or 5 "
+                      "(grasp_strategy)");
   }
   const char* kind = to_string(d->kind);
   if (expected != nullptr && d->kind != expected->kind) {
@@ -120,6 +141,10 @@ PluginInfo check_descriptor(const PluginDescriptor* d, const std::string& where,
       has_factory = d->make_segmenter != nullptr;
       factory_name = "make_segmenter";
       break;
+    case PluginKind::kGraspStrategy:
+      has_factory = d->make_grasp_strategy != nullptr;
+      factory_name = "make_grasp_strategy";
+      break;
   }
   if (!has_factory) {
     refuse(where,
@@ -135,6 +160,11 @@ PluginInfo check_descriptor(const PluginDescriptor* d, const std::string& where,
                       "' is not a JSON object (a draft-7 JSON Schema)");
   }
   PluginInfo info;
+  if (d->kind == PluginKind::kGraspStrategy && !parse_serves(d->serves, info.serves)) {
+    refuse(where, std::string("grasp_strategy plugin '") + d->name + "' serves '" +
+                      (d->serves ? d->serves : "(null)") +
+                      "', expected primitive types [a-z0-9_]+ separated by single spaces");
+  }
   info.kind = d->kind;
   info.name = d->name;
   info.version = d->version;
@@ -157,7 +187,9 @@ Loaded load_file(const fs::path& path) {
   const std::string where = "plugin file " + file;
   Expected expected;
   if (!parse_file_name(path, &expected)) {
-    refuse(where, "file name is not pg_<primitive|robot|intent_scorer|segmenter>_<name>.so");
+    refuse(where,
+           "file name is not "
+           "pg_<primitive|robot|intent_scorer|segmenter|grasp_strategy>_<name>.so");
   }
   Loaded out;
   try {
@@ -394,6 +426,12 @@ std::shared_ptr<Segmenter> PluginRegistry::create_segmenter(const std::string& n
                                                             const nlohmann::json& config) const {
   const Loaded& p = impl_->find(PluginKind::kSegmenter, name, *this);
   return create<Segmenter>(p, p.descriptor->make_segmenter, name, config);
+}
+
+std::shared_ptr<GraspStrategy> PluginRegistry::create_grasp_strategy(
+    const std::string& name, const nlohmann::json& config) const {
+  const Loaded& p = impl_->find(PluginKind::kGraspStrategy, name, *this);
+  return create<GraspStrategy>(p, p.descriptor->make_grasp_strategy, name, config);
 }
 
 PluginInfo PluginRegistry::inspect(const std::string& file) {

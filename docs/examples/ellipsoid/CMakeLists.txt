@@ -1,7 +1,7 @@
-# An out-of-tree primitive plugin built against an installed primgrasp:
+# An out-of-tree primitive plugin and its grasp strategy built against an installed primgrasp:
 #   cmake -S . -B build -DCMAKE_PREFIX_PATH=<prefix> && cmake --build build
-# gives build/pg_primitive_ellipsoid.so (load it with PRIMGRASP_PLUGIN_PATH=build) and
-# build/ellipsoid_conformance, the conformance kit run on it.
+# gives build/pg_primitive_ellipsoid.so and build/pg_grasp_strategy_ellipsoid_grasps.so (load
+# them with PRIMGRASP_PLUGIN_PATH=build) and build/ellipsoid_conformance, the kit run on both.
 cmake_minimum_required(VERSION 3.16)
 project(primgrasp_ellipsoid VERSION 0.1.0 LANGUAGES CXX)
 set(CMAKE_CXX_STANDARD 17)
@@ -14,9 +14,14 @@ add_library(pg_primitive_ellipsoid MODULE ellipsoid.cpp)
 target_link_libraries(pg_primitive_ellipsoid PRIVATE primgrasp::core)
 set_target_properties(pg_primitive_ellipsoid PROPERTIES PREFIX ""
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+add_library(pg_grasp_strategy_ellipsoid_grasps MODULE ellipsoid_grasps.cpp)
+target_link_libraries(pg_grasp_strategy_ellipsoid_grasps PRIVATE primgrasp::core)
+set_target_properties(pg_grasp_strategy_ellipsoid_grasps PROPERTIES PREFIX ""
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 # Into the same prefix as primgrasp, where the core finds it without PRIMGRASP_PLUGIN_PATH: the
 # package's plugin directory relative to its prefix (e.g. lib/x86_64-linux-gnu/primgrasp/plugins).
-install(TARGETS pg_primitive_ellipsoid LIBRARY DESTINATION ${primgrasp_PLUGIN_INSTALL_DIR})
+install(TARGETS pg_primitive_ellipsoid pg_grasp_strategy_ellipsoid_grasps
+  LIBRARY DESTINATION ${primgrasp_PLUGIN_INSTALL_DIR})
 
 option(ELLIPSOID_BUILD_TESTS "Build the conformance test" ON)
 if(ELLIPSOID_BUILD_TESTS)

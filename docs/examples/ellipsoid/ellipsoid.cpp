@@ -1,5 +1,5 @@
-// An out-of-tree primitive plugin: a least-squares ellipsoid (Eigen only) with a Table II-like
-// grasp strategy (top and side grasps through the centre, closing along base X).
+// An out-of-tree primitive plugin: a least-squares ellipsoid (Eigen only). Its grasps come from
+// the grasp strategy plugin beside it (ellipsoid_grasps.cpp), which reads this model layout.
 //
 // Model parameters (base frame, metres):
 //   "center"    [x, y, z]
@@ -14,11 +14,9 @@
 #include <nlohmann/json.hpp>
 
 #include "primgrasp/error.h"
-#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin.h"
 #include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/primitive.h"
-#include "primgrasp/robot_adapter.h"
 
 namespace {
 using namespace primgrasp;
@@ -47,56 +45,6 @@ struct Options {
   int min_points = 20;
   double max_semi_axis = 0.3;
   double distance_threshold = 0.005;
-};
-
-// The quadric (x-c)^T Q (x-c) = 1 of a model.
-struct Quadric {
-  Eigen::Vector3d c;
-  Eigen::Matrix3d Q;
-};
-
-bool quadric_of(const PrimitiveModel& m, Quadric& q) {
-  const std::vector<double>* c = m.find("center");
-  const std::vector<double>* s = m.find("semi_axes");
-  const std::vector<double>* a = m.find("axes");
-  if (!c || !s || !a || c->size() != 3 || s->size() != 3 || a->size() != 9) return false;
-  q.c = Eigen::Vector3d((*c)[0], (*c)[1], (*c)[2]);
-  const Eigen::Matrix3d R = Eigen::Map<const Eigen::Matrix3d>(a->data());
-  const Eigen::Vector3d inv2((*s)[0], (*s)[1], (*s)[2]);
-  q.Q = R * inv2.cwiseAbs2().cwiseInverse().asDiagonal() * R.transpose();
-  return q.c.allFinite() && q.Q.allFinite();
-}
-
-class EllipsoidStrategy final : public GraspStrategy {
- public:
-  GraspSet generate(const PrimitiveModel& model, const Cluster&,
-                    const RobotAdapter& robot) const override {
-    GraspSet out;
-    Quadric q;
-    if (!quadric_of(model, q)) {
-      for (const char* label : {"top", "side"}) {
-        out.missing.push_back({label, MissingGraspReason::kInvalidModel,
-                               "the model lacks a finite center, semi_axes or axes"});
-      }
-      return out;
-    }
-    const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
-    // Width between the fingers: the ellipsoid's extent along the closing direction x.
-    const double width = 2.0 * std::sqrt(x.dot(q.Q.inverse() * x));
-    for (const auto& [kind, label, dir] :
-         {std::tuple{GraspKind::kTop, "top", Eigen::Vector3d(Eigen::Vector3d::UnitZ())},
-          std::tuple{GraspKind::kSide, "side", Eigen::Vector3d(Eigen::Vector3d::UnitY())}}) {
-      GraspRequest r;
-      r.kind = kind;
-      r.label = label;
-      r.g_p = q.c + dir / std::sqrt(dir.dot(q.Q * dir));  // surface point along dir
-      r.approach = -dir;
-      r.closing = x;
-      r.object_width = width;
-      out.grasps.push_back(robot.make_grasp(r));
-    }
-    return out;
-  }
 };
 
 // The algebraic least-squares ellipsoid of `points` about their centroid: centre `c`, semi-axes
@@ -155,7 +103,6 @@ class Ellipsoid final : public Primitive {
   explicit Ellipsoid(Options o) : o_(o) {}
   const std::string& type() const override { return type_; }
   Band band() const override { return o_.band; }
-  const GraspStrategy& grasp_strategy() const override { return strategy_; }
 
   // A new result every time, which is all the contract asks; an in-tree fit writes over the
   // earlier one's buffers instead (plugins/common/param_writer.h) to allocate nothing.
@@ -213,7 +160,6 @@ class Ellipsoid final : public Primitive {
 
   const std::string type_ = "ellipsoid";
   Options o_;
-  EllipsoidStrategy strategy_;
 };
 
 // `config` arrives validated against kSchema with its defaults filled in.

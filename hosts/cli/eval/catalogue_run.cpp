@@ -14,7 +14,6 @@
 #include "primgrasp/config.h"
 #include "primgrasp/detector.h"
 #include "primgrasp/error.h"
-#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/primitive.h"
 #include "primgrasp/registry.h"
 #include "primgrasp/robot_adapter.h"
@@ -105,7 +104,7 @@ struct Worker {
       return r;
     }
     const std::vector<Grasp> ideal =
-        prim->second->grasp_strategy().generate(model, cluster, *robot).grasps;
+        detector->grasps(model, cluster).grasps;  // the configured strategies of its type
     for (const Grasp& gi : ideal) {
       const Grasp* gd = nullptr;
       for (const Grasp& g : match->grasps) gd = g.label == gi.label ? &g : gd;

@@ -51,13 +51,7 @@ constexpr const char* kSchema = R"json({
     },
     "remaining_ratio": {"description": "rho: stop when fewer than rho * N points remain",
                         "type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.10},
-    "max_planes": {"description": "at most this many planes are extracted (a box shows at most 3 faces; more absorb noise)", "type": "integer", "minimum": 1, "maximum": 20, "default": 6},
-    "direction_tolerance_deg": {
-      "description": "max angle between a plane normal and +-v1 (side) or +z (top), degrees",
-      "type": "number", "exclusiveMinimum": 0, "exclusiveMaximum": 45, "default": 25
-    },
-    "clear_support": {"type": "boolean", "default": true,
-      "description": "raise the grasps until the hand clears the table (docs/primitives.md, Clear of the table); false: the grasp positions of Table IV exactly"}
+    "max_planes": {"description": "at most this many planes are extracted (a box shows at most 3 faces; more absorb noise)", "type": "integer", "minimum": 1, "maximum": 20, "default": 6}
   }
 })json";
 
@@ -73,8 +67,6 @@ box::BoxOptions parse_options(const nlohmann::json& config) {
   o.min_plane_fraction = c.number("plane.min_fraction");
   o.remaining_ratio = c.number("remaining_ratio");
   o.max_planes = c.integer("max_planes");
-  o.direction_tolerance_deg = c.number("direction_tolerance_deg");
-  o.clear_support = c.boolean("clear_support");
   return o;
 }
 
@@ -87,12 +79,10 @@ Eigen::Vector3d canonical(Eigen::Vector3d v) {
 
 class BoxPrimitive final : public Primitive {
  public:
-  explicit BoxPrimitive(const box::BoxOptions& options)
-      : options_(options), strategy_(options.direction_tolerance_deg, options.clear_support) {}
+  explicit BoxPrimitive(const box::BoxOptions& options) : options_(options) {}
 
   const std::string& type() const override { return type_; }
   Band band() const override { return options_.band; }
-  const GraspStrategy& grasp_strategy() const override { return strategy_; }
 
   // The distance to the surface of the box the fitted planes bound: its axes are the largest
   // plane's normal, the next plane's normal made orthogonal to it (v1 when there is one plane)
@@ -354,7 +344,6 @@ class BoxPrimitive final : public Primitive {
 
   const std::string type_ = "box";
   box::BoxOptions options_;
-  box::BoxGraspStrategy strategy_;
 };
 
 const PluginDescriptor kDescriptor = make_plugin_descriptor("box", "1.0.0", kSchema, &make_box);

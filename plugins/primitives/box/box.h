@@ -1,9 +1,10 @@
-// box.h -- the box-like primitive by plane decomposition (paper Sec. IV-B-3, Table IV).
+// box.h -- the box-like primitive by plane decomposition (paper Sec. IV-B-3); its grasps
+// (Table IV) are the box_paper strategy's (plugins/strategies/box_paper).
 //
 // Tests and static builds use this header directly, without the registry: link
 // pg_primitive_box_impl and call
 //
-//   auto box = primgrasp::make_box({{"direction_tolerance_deg", 20.0}});
+//   auto box = primgrasp::make_box({{"max_planes", 4}});
 //
 // Keys left out take their defaults (box_schema()). Model parameters, in order (base frame,
 // metres; docs/primitives-box.md):

@@ -1,5 +1,6 @@
 // box_internal.h -- the pieces of the box plugin, each in its own translation unit:
-// plane_decomposition.cpp (PCL), oriented_box.cpp (CGAL), box_grasp_strategy.cpp (Table IV).
+// plane_decomposition.cpp (PCL), oriented_box.cpp (CGAL). Its grasps (Table IV) are the
+// box_paper strategy plugin's (plugins/strategies/box_paper).
 #pragma once
 
 #include <cmath>
@@ -8,7 +9,6 @@
 
 #include <Eigen/Core>
 
-#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/status.h"
 #include "primgrasp/types.h"
 
@@ -23,8 +23,6 @@ struct BoxOptions {
   double min_plane_fraction = 0.05;   //   ceil(min_plane_fraction * N)) inliers
   double remaining_ratio = 0.10;      // rho (Sec. IV-B-3): stop when fewer than rho*N remain
   int max_planes = 6;                 // a box has six faces
-  double direction_tolerance_deg = 25.0;  // normal "along" v1 or z_hat
-  bool clear_support = true;              // grasps raised clear of the table (support_clearance.h)
 };
 
 struct Plane {
@@ -77,21 +75,5 @@ Status oriented_box(const std::vector<Eigen::Vector3d>& points, int max_points,
 Status cgal_oriented_box(const std::vector<Eigen::Vector3d>& search,
                          const std::vector<Eigen::Vector3d>& points, std::uint64_t seed,
                          OrientedBox& box);
-
-// Table IV.
-class BoxGraspStrategy final : public GraspStrategy {
- public:
-  BoxGraspStrategy(double direction_tolerance_deg, bool clear_support)
-      : clear_support_(clear_support),
-        tolerance_deg_(direction_tolerance_deg),
-        cos_tolerance_(std::cos(direction_tolerance_deg * M_PI / 180.0)) {}
-  GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
-                    const RobotAdapter& robot) const override;
-
- private:
-  bool clear_support_;
-  double tolerance_deg_;
-  double cos_tolerance_;
-};
 
 }  // namespace primgrasp::box

@@ -1,4 +1,5 @@
-// The cylinder plugin: schema, options, the Primitive and its GraspStrategy.
+// The cylinder plugin: schema, options and the Primitive; its grasps (Table III) are the
+// cylinder_paper strategy's (plugins/strategies/cylinder_paper).
 #include "cylinder.h"
 
 #include <cmath>
@@ -7,8 +8,6 @@
 #include <utility>
 
 #include "common/plugin_config.h"
-#include "common/support_clearance.h"
-#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin_descriptor.h"
 
 namespace primgrasp {
@@ -52,10 +51,6 @@ const char* const kSchema = R"json({
       "description": "k nearest neighbours of the normal estimation, when the cluster has no normals"},
     "upright_max_tilt_deg": {"type": "number", "minimum": 0, "maximum": 90, "default": 45,
       "description": "a cylinder whose axis is at most this angle from Z is upright, else lateral, degrees"},
-    "pinch_wall": {"type": "number", "exclusiveMinimum": 0, "default": 0.01,
-      "description": "object width between the fingers of a pinch grasp (the rim), m"},
-    "clear_support": {"type": "boolean", "default": true,
-      "description": "raise the grasps until the hand clears the table (docs/primitives.md, Clear of the table); false: the grasp positions of Table III exactly"},
     "protrusion": {
       "type": "object",
       "additionalProperties": false,
@@ -75,30 +70,14 @@ const char* const kSchema = R"json({
   }
 })json";
 
-class CylinderStrategy final : public GraspStrategy {
- public:
-  explicit CylinderStrategy(const CylinderOptions& options) : options_(options) {}
-  GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
-                    const RobotAdapter& robot) const override {
-    const double support = options_.clear_support ? plugin_support::support_height(cluster)
-                                                  : std::numeric_limits<double>::quiet_NaN();
-    return cylinder_grasps(model, options_, robot, support);
-  }
-
- private:
-  const CylinderOptions options_;
-};
-
 class CylinderPrimitive final : public Primitive {
  public:
-  explicit CylinderPrimitive(CylinderOptions options)
-      : options_(std::move(options)), strategy_(options_) {}
+  explicit CylinderPrimitive(CylinderOptions options) : options_(std::move(options)) {}
   const std::string& type() const override { return type_; }
   Band band() const override { return options_.band; }
   void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
     fit_cylinder(cluster, options_, context.seed, out);
   }
-  const GraspStrategy& grasp_strategy() const override { return strategy_; }
   // The distance to the closed cylinder of the model (Fig. 5): radius c_r around the axis
   // through c_c, caps at c_c -/+ c_h / 2 along it -- so a visible lid counts, a handle does not.
   void surface_distances_into(const PrimitiveModel& model,
@@ -130,7 +109,6 @@ class CylinderPrimitive final : public Primitive {
  private:
   const std::string type_ = "cylinder";
   const CylinderOptions options_;
-  const CylinderStrategy strategy_;
 };
 
 const PluginDescriptor* descriptor() {
@@ -166,8 +144,6 @@ CylinderOptions cylinder_options(const nlohmann::json& config) {
   o.min_arc_deg = c.number("min_arc_deg");
   o.normal_neighbors = c.integer("normal_neighbors");
   o.upright_max_tilt_deg = c.number("upright_max_tilt_deg");
-  o.pinch_wall = c.number("pinch_wall");
-  o.clear_support = c.boolean("clear_support");
   o.protrusion.min_gap = c.number("protrusion.min_gap");
   o.protrusion.max_reach = c.number("protrusion.max_reach");
   c.require(o.protrusion.max_reach > o.protrusion.min_gap, "protrusion.max_reach",

@@ -1,5 +1,6 @@
-// cylinder.h -- the cylinder primitive: fit, protrusions (Sec. IV-B-2, Fig. 4 right, Fig. 5) and
-// the grasps of Table III. docs/primitives-cylinder.md has the parameters and the model layout.
+// cylinder.h -- the cylinder primitive: fit and protrusions (Sec. IV-B-2, Fig. 4 right, Fig. 5);
+// its grasps (Table III) are the cylinder_paper strategy's. docs/primitives-cylinder.md has the
+// parameters and the model layout.
 //
 // Tests and static builds use this header directly, without the registry: link
 // pg_primitive_cylinder_impl and call
@@ -49,8 +50,6 @@ struct CylinderOptions {
   double min_arc_deg = 90.0;      // circumference the inliers must cover, degrees
   int normal_neighbors = 20;      // k of the normal estimation when the cluster has none
   double upright_max_tilt_deg = 45.0;
-  double pinch_wall = 0.01;   // object_width of a pinch grasp (the rim), m
-  bool clear_support = true;  // grasps raised clear of the table (support_clearance.h)
   struct Protrusion {
     double min_gap = 0.005;           // m beyond the surface
     double max_reach = 0.06;          // m beyond the surface
@@ -93,12 +92,6 @@ bool bounded_count_keeps_ransac_decisions(const std::vector<Eigen::Vector3d>& po
                                           double normal_distance_weight, double threshold,
                                           std::size_t* unfinished);
 }  // namespace cylinder_detail
-
-// Table III for a model of fit_cylinder(), with the groups it does not make and why (every
-// group invalid_model when the model is unusable). `support`: the table's height (base z, m)
-// that the grasps keep the hand clear of (docs/primitives.md, "Clear of the table").
-GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderOptions& options,
-                         const RobotAdapter& robot, double support = 0.0);
 
 // The plugin factory.
 std::unique_ptr<Primitive> make_cylinder(const nlohmann::json& config);

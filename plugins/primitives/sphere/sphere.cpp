@@ -1,14 +1,12 @@
-// The sphere primitive plugin: config, fit (sphere_fit.cpp) and the grasps of Table II.
+// The sphere primitive plugin: config and fit (sphere_fit.cpp); its grasps (Table II) are the
+// sphere_paper strategy's (plugins/strategies/sphere_paper).
 #include "sphere.h"
 
 #include <cmath>
 #include <string>
 
 #include "common/plugin_config.h"
-#include "common/support_clearance.h"
-#include "primgrasp/grasp_strategy.h"
 #include "primgrasp/plugin_descriptor.h"
-#include "primgrasp/robot_adapter.h"
 #include "sphere_fit.h"
 
 namespace primgrasp {
@@ -43,77 +41,18 @@ const char* const kSchema = R"json({
       "default": {}
     },
     "min_inlier_ratio": {"type": "number", "exclusiveMinimum": 0, "maximum": 1, "default": 0.5,
-      "description": "fewest inliers of the refined sphere, as a fraction of the cluster"},
-    "clear_support": {"type": "boolean", "default": true,
-      "description": "raise the grasps until the hand clears the table (docs/primitives.md, Clear of the table); false: the grasp positions of Table II exactly"}
+      "description": "fewest inliers of the refined sphere, as a fraction of the cluster"}
   }
 })json";
 
-// How far a side grasp's g_p may rise above the equator to keep the hand clear of the table, in
-// radii: sin(30 deg).
-constexpr double kSideRaise = 0.5;
-
-class SphereStrategy final : public GraspStrategy {
- public:
-  explicit SphereStrategy(bool clear_support) : clear_support_(clear_support) {}
-  GraspSet generate(const PrimitiveModel& model, const Cluster& cluster,
-                    const RobotAdapter& robot) const override {
-    GraspSet out;
-    const std::vector<double>* c = model.find("center");
-    const std::vector<double>* r = model.find("radius");
-    const bool sized = c != nullptr && c->size() == 3 && r != nullptr && r->size() == 1;
-    const Eigen::Vector3d s_c =
-        sized ? Eigen::Vector3d((*c)[0], (*c)[1], (*c)[2]) : Eigen::Vector3d::Constant(kNaN);
-    const double s_r = sized ? (*r)[0] : kNaN;
-    if (!s_c.allFinite() || !std::isfinite(s_r) || !(s_r > 0.0)) {
-      for (const char* label : {"side", "top"}) {
-        out.missing.push_back({label, MissingGraspReason::kInvalidModel,
-                               "the model has no finite center and radius > 0"});
-      }
-      return out;
-    }
-    // Table II: Side g_p = s_c + s_r * y_hat, Top g_p = s_c + s_r * z_hat; both close along
-    // x_hat. Pinch is not feasible for a sphere (Sec. IV-B-1), so not a group of its table. The
-    // adapter flags fits_gripper when 2 s_r exceeds Omega; the grasps are returned either way.
-    const Eigen::Vector3d x = Eigen::Vector3d::UnitX(), y = Eigen::Vector3d::UnitY(),
-                          z = Eigen::Vector3d::UnitZ();
-    out.grasps.reserve(2);  // Side and Top (Table II)
-    GraspRequest side;
-    side.kind = GraspKind::kSide;
-    side.label = "side";
-    side.g_p = s_c + s_r * y;
-    side.approach = -y;
-    side.closing = x;
-    side.object_width = 2.0 * s_r;
-    GraspRequest top = side;
-    top.kind = GraspKind::kTop;
-    top.label = "top";
-    top.g_p = s_c + s_r * z;
-    top.approach = -z;
-    // Clear of the table (docs/primitives.md): the side grasp rises at most s_r / 2 above the
-    // equator (the fingers then meet the ball within 30 deg of it), the top grasp until its tips
-    // hold only 1 cm of the ball.
-    const double support = clear_support_ ? plugin_support::support_height(cluster) : kNaN;
-    out.grasps.push_back(plugin_support::clear_of_support(robot, side, support, kSideRaise * s_r));
-    out.grasps.push_back(plugin_support::clear_of_support(
-        robot, top, support, plugin_support::top_raise_limit(robot, top)));
-    return out;
-  }
-
- private:
-  bool clear_support_;
-};
-
 class Sphere final : public Primitive {
  public:
-  Sphere(Band band, sphere_detail::SphereFitOptions options, bool clear_support)
-      : band_(band), options_(options), strategy_(clear_support) {}
+  Sphere(Band band, sphere_detail::SphereFitOptions options) : band_(band), options_(options) {}
   const std::string& type() const override { return type_; }
   Band band() const override { return band_; }
   void fit_into(const Cluster& cluster, const FitContext& context, FitResult& out) const override {
     sphere_detail::fit_sphere(cluster.points, options_, context.seed, out);
   }
-  const GraspStrategy& grasp_strategy() const override { return strategy_; }
   // | |p - s_c| - s_r |: the distance to the sphere's surface.
   void surface_distances_into(const PrimitiveModel& model,
                               const std::vector<Eigen::Vector3d>& points,
@@ -130,7 +69,6 @@ class Sphere final : public Primitive {
   const std::string type_ = "sphere";
   Band band_;
   sphere_detail::SphereFitOptions options_;
-  SphereStrategy strategy_;
 };
 
 }  // namespace
@@ -155,7 +93,7 @@ std::unique_ptr<Primitive> make_sphere(const nlohmann::json& config) {
   o.max_iterations = c.integer("ransac.max_iterations");
   o.max_points = c.integer("ransac.max_points");
   o.min_inlier_ratio = c.number("min_inlier_ratio");
-  return std::make_unique<Sphere>(c.band(), o, c.boolean("clear_support"));
+  return std::make_unique<Sphere>(c.band(), o);
 }
 
 const PluginDescriptor* sphere_descriptor() {

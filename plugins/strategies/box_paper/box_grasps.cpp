@@ -11,7 +11,7 @@
 
 #include <Eigen/Geometry>
 
-#include "box_internal.h"
+#include "box_grasps.h"
 #include "common/support_clearance.h"
 #include "primgrasp/robot_adapter.h"
 #include "primgrasp/thread_scratch.h"

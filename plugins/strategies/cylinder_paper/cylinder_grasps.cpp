@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 
 #include "common/support_clearance.h"
-#include "cylinder.h"
+#include "cylinder_paper.h"
 #include "primgrasp/thread_scratch.h"
 
 namespace primgrasp {
@@ -92,7 +92,7 @@ void upright_requests(const CylinderView& v, Requests& requests, GraspSet& out) 
 
 }  // namespace
 
-GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderOptions& options,
+GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderGraspOptions& options,
                          const RobotAdapter& robot, double support) {
   const Eigen::Vector3d axis = model.vec3("axis");
   const double upright_flag = model.scalar("upright");

@@ -1,7 +1,9 @@
-// A primitive plugin that breaks one conformance rule per build, chosen by BROKEN_<VARIANT>
-// (one module per variant, pg_primitive_broken_<variant>.so); BROKEN_NONE breaks nothing and
-// is the control that must pass every check. The fit is an algebraic least-squares sphere
-// (|p|^2 = 2 c.p + k, solved with Eigen), the grasp a top grasp as in Table II.
+// A primitive plugin and its grasp strategy that break one conformance rule per build, chosen by
+// BROKEN_<VARIANT>: pg_primitive_broken_<variant>.so and, for a variant that breaks a grasp
+// rule, pg_grasp_strategy_broken_<variant>.so (BROKEN_STRATEGY_MODULE, serving the types in
+// BROKEN_SERVES); BROKEN_NONE breaks nothing and is the control that must pass every check.
+// The fit is an algebraic least-squares sphere (|p|^2 = 2 c.p + k, solved with Eigen), the
+// grasp a top grasp as in Table II.
 #include <atomic>
 #include <cmath>
 #include <memory>
@@ -43,11 +45,21 @@ std::atomic<int> g_calls{0};  // mutable state, used only by the nondeterministi
 
 class TopStrategy final : public GraspStrategy {
  public:
+  std::vector<std::string> labels(const std::string&) const override {
+#if defined(BROKEN_UNDECLARED_LABEL)
+    return {"side"};  // makes "top", declares "side"
+#else
+    return {"top"};
+#endif
+  }
+
   GraspSet generate(const PrimitiveModel& model, const Cluster&,
                     const RobotAdapter& robot) const override {
-    const Eigen::Vector3d c(model.params[0].values[0], model.params[0].values[1],
-                            model.params[0].values[2]);
-    const double r = model.params[1].values[0];
+    const Eigen::Vector3d c = model.vec3("center");
+    const double r = model.scalar("radius");
+    if (!c.allFinite() || !(r > 0.0) || !std::isfinite(r)) {
+      return {{}, {{"top", MissingGraspReason::kInvalidModel, "no finite center and radius"}}};
+    }
     GraspRequest q;
     q.kind = GraspKind::kTop;
     q.label = "top";
@@ -88,7 +100,6 @@ class Broken final : public Primitive {
   explicit Broken(int min_points) : min_points_(min_points) {}
   const std::string& type() const override { return type_; }
   Band band() const override { return {0.0, 1.0}; }
-  const GraspStrategy& grasp_strategy() const override { return strategy_; }
 
   void fit_into(const Cluster& cluster, const FitContext&, FitResult& out) const override {
 #if defined(BROKEN_STALE_INLIERS)
@@ -155,9 +166,19 @@ class Broken final : public Primitive {
 
   const std::string type_ = BROKEN_NAME;
   int min_points_;
-  TopStrategy strategy_;
 };
 
+#if defined(BROKEN_STRATEGY_MODULE)
+std::unique_ptr<GraspStrategy> make_strategy(const nlohmann::json&) {
+  return std::make_unique<TopStrategy>();
+}
+
+const PluginDescriptor* descriptor() {
+  static const PluginDescriptor d =
+      make_plugin_descriptor(BROKEN_NAME, "0.0.1", "{}", BROKEN_SERVES, &make_strategy);
+  return &d;
+}
+#else
 std::unique_ptr<Primitive> make(const nlohmann::json& config) {
   return std::make_unique<Broken>(config.value("min_points", 10));
 }
@@ -166,6 +187,7 @@ const PluginDescriptor* descriptor() {
   static const PluginDescriptor d = make_plugin_descriptor(BROKEN_NAME, "0.0.1", kSchema, &make);
   return &d;
 }
+#endif
 }  // namespace
 
 PRIMGRASP_PLUGIN(descriptor)

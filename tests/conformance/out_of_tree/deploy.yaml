@@ -3,3 +3,6 @@
 primitives: [ellipsoid, cylinder, box]
 ellipsoid:
   band: [0.0, 0.1]
+# Its grasps: the out-of-tree strategy beside it (a type without a default must list one).
+strategies:
+  ellipsoid: [ellipsoid_grasps]

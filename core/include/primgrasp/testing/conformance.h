@@ -14,8 +14,10 @@
 //   time with ::testing::RegisterTest. Call it from main() before RUN_ALL_TESTS().
 //
 // Checks of a primitive plugin (run_check names): descriptor, schema, samples, deterministic,
-// degenerate, thread_safety. Of a robot adapter: descriptor, schema, grasps, deterministic,
-// degenerate, thread_safety. What each asserts is written above its check_*() function.
+// degenerate, thread_safety. Of a grasp strategy: the same six, its samples fitted by the
+// primitive the case names and grasped by the strategy alone, plus labels and invalid_models.
+// Of a robot adapter: descriptor, schema, grasps, deterministic, degenerate, thread_safety.
+// What each asserts is written above its check_*() function.
 #pragma once
 
 #include <cmath>
@@ -100,6 +102,14 @@ struct Tolerances {
   double surface_distance = 0.01;
 };
 
+// What turns a fitted model into grasps in a primitive's checks: the robot and the grasp
+// strategies, run in order, their grasps and missing groups appended (as the detector does).
+// A primitive's case: the strategies of its type; a grasp strategy's case: that one alone.
+struct Grasping {
+  const RobotAdapter* robot = nullptr;
+  std::vector<const GraspStrategy*> strategies;
+};
+
 // Everything the kit needs about one plugin.
 struct PluginCase {
   PluginKind kind = PluginKind::kPrimitive;
@@ -115,13 +125,20 @@ struct PluginCase {
   // Degenerate cases ("coplanar", ...) this plugin may fit by design; an ok fit there must
   // still give a valid model and valid grasps. Say why next to the entry.
   std::vector<std::string> degenerate_may_fit;
+  // A primitive: the grasp strategies for its grasps, in order; empty: the default of its type
+  // in DeploymentConfig::strategies (none for a type without one: no grasps are checked).
+  std::vector<std::string> strategies;
+  // A grasp strategy: the primitive plugin that fits its samples, and that plugin's overrides.
+  std::string primitive;
+  nlohmann::json primitive_config = nlohmann::json::object();
 };
 
 Sample sample_from_json(const nlohmann::json& j);
 
 // One entry of the case list: {name, kind: primitive|robot, config, samples: [...],
 // tolerances: {grasp_distance, rotation, length, surface_distance}, robot, robot_config, seed,
-// threads, expect_grasps}. Throws std::invalid_argument naming the key.
+// threads, expect_grasps, strategies, primitive, primitive_config}. Throws std::invalid_argument
+// naming the key.
 PluginCase case_from_json(const nlohmann::json& j);
 
 // {"plugins": [case, ...]} (or a bare array).
@@ -186,19 +203,19 @@ struct Outcome {
 CheckResult check_missing_grasps(const std::vector<Grasp>& grasps,
                                  const std::vector<MissingGrasp>& missing);
 
-Outcome run_primitive(const Primitive& p, const RobotAdapter& robot, const Cluster& c,
+Outcome run_primitive(const Primitive& p, const Grasping& grasping, const Cluster& c,
                       std::uint64_t seed);
 
 // A good sample: the band is 0 <= lo < hi <= 1; the fit is ok and valid (check_model); a
 // compared fit completed equals the plain fit; fit_into and surface_distances_into write over
 // stale buffers; the surface distances and the grasps are valid (the detail:: checks above),
 // and so are the groups not made (check_missing_grasps).
-CheckResult check_sample(const Primitive& p, const RobotAdapter& robot, const Cluster& c,
+CheckResult check_sample(const Primitive& p, const Grasping& grasping, const Cluster& c,
                          const PluginCase& pc);
 
 // Same cluster and seed twice (and a copy of the cluster): bit-identical fit and grasps, the
 // same groups missing for the same reasons.
-CheckResult check_deterministic(const Primitive& p, const RobotAdapter& robot, const Cluster& c,
+CheckResult check_deterministic(const Primitive& p, const Grasping& grasping, const Cluster& c,
                                 std::uint64_t seed);
 
 struct DegenerateCase {
@@ -212,7 +229,7 @@ std::vector<DegenerateCase> degenerate_cases();
 // never throws and returns a non-ok status with a message. For a case in `may_fit` an ok fit
 // is allowed if its model, grasps and missing groups are valid. Either way fit_into over a stale
 // result leaves nothing of it: the result equals a fit into a new one, field for field.
-CheckResult check_degenerate(const Primitive& p, const RobotAdapter& robot, std::uint64_t seed,
+CheckResult check_degenerate(const Primitive& p, const Grasping& grasping, std::uint64_t seed,
                              const std::vector<std::string>& may_fit = {},
                              const Tolerances& tol = {});
 
@@ -221,9 +238,24 @@ std::vector<std::vector<std::string>> run_concurrently(
     int threads, std::size_t n, const std::function<std::string(std::size_t)>& fn);
 
 // Const calls from `threads` threads at once (each over every sample) give the serial results.
-CheckResult check_thread_safe(const Primitive& p, const RobotAdapter& robot,
+CheckResult check_thread_safe(const Primitive& p, const Grasping& grasping,
                               const std::vector<Cluster>& clusters, std::uint64_t seed,
                               int threads);
+
+// ---- grasp strategies --------------------------------------------------------------------------
+
+// labels(type) is a non-empty list of distinct [a-z0-9_]+ labels, and every grasp and missing
+// group the strategy gives on `clusters` (fitted by `p`, of that type) has one of them.
+CheckResult check_strategy_labels(const Primitive& p, const GraspStrategy& s,
+                                  const RobotAdapter& robot, const std::vector<Cluster>& clusters,
+                                  std::uint64_t seed);
+
+// Models of `type` the strategy cannot use (no parameters, NaN parameters, a fitted model with
+// one parameter dropped or emptied): no throw, every grasp made has finite points and pose, and
+// an input without grasps lists at least one missing group (check_missing_grasps).
+CheckResult check_strategy_invalid_models(const Primitive& p, const GraspStrategy& s,
+                                          const RobotAdapter& robot, const Cluster& sample,
+                                          std::uint64_t seed);
 
 // ---- robot adapters ----------------------------------------------------------------------------
 

@@ -1,0 +1,3 @@
+#include "box_paper.h"
+
+PRIMGRASP_PLUGIN(primgrasp::box_paper_descriptor)

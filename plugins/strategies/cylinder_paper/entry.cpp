@@ -1,0 +1,3 @@
+#include "cylinder_paper.h"
+
+PRIMGRASP_PLUGIN(primgrasp::cylinder_paper_descriptor)
