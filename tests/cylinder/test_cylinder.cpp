@@ -257,6 +257,87 @@ TEST_F(CylinderTest, TaperedTubKeepsItsLidOnTheCap) {
   }
 }
 
+// The RANSAC sample checks (ransac.min_normal_angle_deg, max_radius_mismatch) must not lose the
+// cylinders they are hardest on, each 2.5D from the paper's view with 1 mm noise and the normals
+// the plugin estimates (k = 20): short wide closed tins, where the lid is most of the view (its
+// pairs are the near-parallel ones the checks reject), and a thin cylinder lying and upright,
+// whose normals turn fastest. Each is fitted within the tolerances of the cans above, over
+// three seeds each.
+TEST_F(CylinderTest, SampleChecksKeepShortWideTinsAndThinCylinders) {
+  struct Case {
+    const char* name;
+    double r, h;
+    Eigen::Vector3d axis;
+  };
+  const Case cases[] = {
+      {"tin 120 x 50", 0.06, 0.05, Eigen::Vector3d::UnitZ()},
+      {"tin 90 x 40", 0.045, 0.04, Eigen::Vector3d::UnitZ()},
+      {"tin 160 x 55", 0.08, 0.055, Eigen::Vector3d::UnitZ()},
+      {"thin 24 x 150 upright", 0.012, 0.15, Eigen::Vector3d::UnitZ()},
+      {"thin 24 x 150 lateral", 0.012, 0.15, Eigen::Vector3d(1, 1, 0).normalized()}};
+  const CylinderOptions defaults = cylinder_options(nlohmann::json::object());
+  ASSERT_GT(defaults.min_normal_angle_deg, 0.0);  // the checks are on by default
+  ASSERT_GT(defaults.max_radius_mismatch, 0.0);
+  for (const Case& k : cases) {
+    for (const std::uint64_t seed : {3u, 17u, 29u}) {
+      SampleOptions o;
+      o.noise = 0.001;
+      o.seed = seed;
+      const bool upright = k.axis.z() > 0.5;
+      const Eigen::Vector3d center(0.02, -0.03, upright ? k.h / 2 : k.r);
+      const Cluster c = sample_cylinder(center, k.axis, k.r, k.h, o);
+      FitContext ctx;
+      ctx.seed = seed;
+      const FitResult fit = cylinder->fit(c, ctx);
+      SCOPED_TRACE(std::string(k.name) + " seed " + std::to_string(seed));
+      ASSERT_TRUE(fit.status.ok()) << fit.status.message;
+      const double axis = line_angle_deg(fit.model.vec3("axis"), k.axis);
+      const double radius = fit.model.scalar("radius") - k.r;
+      std::printf("[figures] %s, seed %d: axis %.2f deg, radius %+.2f mm\n", k.name,
+                  static_cast<int>(seed), axis, 1e3 * radius);
+      EXPECT_LE(axis, kAxisTolDeg);
+      EXPECT_LE(std::abs(radius), kRadiusTol);
+    }
+  }
+}
+
+// What the sample checks reject, pair by pair: two points of a plane patch (normals 2 deg apart:
+// PCL gives a cylinder of radius ~0.06 m lying under the plane), two points side by side on
+// opposite sides of a thin cylinder (opposite normals), and a lid point with a wall point of an
+// upright cylinder (PCL's cylinder through them puts the lid point ~70 mm from its axis, the wall
+// point ~20 mm); not two wall points of that cylinder 40 deg apart with normals 3 deg off (the
+// noise of real MLS normals). With the checks off (0), PCL's hypotheses of the plane pair and of
+// the lid and wall pair are scored.
+TEST(CylinderSampleChecks, RejectPlanesOppositeNormalsAndMixedSurfaces) {
+  const CylinderOptions on = cylinder_options(nlohmann::json::object());
+  CylinderOptions off = on;
+  off.min_normal_angle_deg = 0.0;
+  off.max_radius_mismatch = 0.0;
+  const Eigen::Vector3d up = Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d tilted = Eigen::AngleAxisd(2 * kDeg, Eigen::Vector3d::UnitY()) * up;
+  const Eigen::Vector3d a(0.0, 0.0, 0.1), b(0.002, 0.003, 0.1);
+  using cylinder_detail::sample_gives_hypothesis;
+  EXPECT_FALSE(sample_gives_hypothesis(a, up, b, tilted, on));
+  EXPECT_TRUE(sample_gives_hypothesis(a, up, b, tilted, off));
+  // Opposite sides of a thin (r 12 mm) upright cylinder, 1 mm apart in height.
+  const Eigen::Vector3d x = Eigen::Vector3d::UnitX();
+  const Eigen::Vector3d x_off = Eigen::AngleAxisd(2 * kDeg, up) * x;
+  EXPECT_FALSE(sample_gives_hypothesis({0.012, 0.0, 0.05}, x, {-0.012, 0.0, 0.051}, -x_off, on));
+  // An upright cylinder r 40 mm about the Z axis, its lid at z = 0.1.
+  const double r = 0.04;
+  const auto wall = [&](double phi_deg, double z, double off_deg) {
+    const Eigen::Vector3d radial(std::cos(phi_deg * kDeg), std::sin(phi_deg * kDeg), 0.0);
+    const Eigen::Vector3d n = Eigen::AngleAxisd(off_deg * kDeg, up.cross(radial)) * radial;
+    return std::make_pair(Eigen::Vector3d(r * radial + z * up), n);
+  };
+  const auto [w1, n1] = wall(0.0, 0.03, 3.0);
+  const auto [w2, n2] = wall(40.0, 0.07, -3.0);
+  EXPECT_TRUE(sample_gives_hypothesis(w1, n1, w2, n2, on));
+  const Eigen::Vector3d lid(0.02, 0.005, 0.1);
+  EXPECT_FALSE(sample_gives_hypothesis(lid, up, w1, n1, on));
+  EXPECT_TRUE(sample_gives_hypothesis(lid, up, w1, n1, off));
+}
+
 TEST_F(CylinderTest, MugHandleIsAProtrusion) {
   Worst w;
   for (const Pose& pose : kPoses) {
@@ -698,6 +779,8 @@ TEST(CylinderConfig, SchemaDefaultsMatchOptions) {
   EXPECT_EQ(from_schema.distance_threshold, d.distance_threshold);
   EXPECT_EQ(from_schema.normal_distance_weight, d.normal_distance_weight);
   EXPECT_EQ(from_schema.max_iterations, d.max_iterations);
+  EXPECT_EQ(from_schema.min_normal_angle_deg, d.min_normal_angle_deg);
+  EXPECT_EQ(from_schema.max_radius_mismatch, d.max_radius_mismatch);
   EXPECT_EQ(from_schema.max_points, d.max_points);
   EXPECT_EQ(from_schema.min_inlier_ratio, d.min_inlier_ratio);
   EXPECT_EQ(from_schema.min_arc_deg, d.min_arc_deg);

@@ -38,6 +38,10 @@ const char* const kSchema = R"json({
           "description": "weight of the normal's angular distance in the RANSAC inlier test"},
         "max_iterations": {"type": "integer", "minimum": 1, "maximum": 1000000, "default": 1000,
           "description": "RANSAC iterations at most"},
+        "min_normal_angle_deg": {"type": "number", "minimum": 0, "maximum": 90, "default": 20,
+          "description": "a sample whose two normals are closer than this angle gives no hypothesis: its axis is ill-defined (a plane patch, or two points side by side), degrees (0: off)"},
+        "max_radius_mismatch": {"type": "number", "minimum": 0, "default": 0.15,
+          "description": "a sample whose second point's distance to the hypothesised axis differs from the radius by more than this fraction of the radius gives no hypothesis (0: off)"},
         "max_points": {"type": "integer", "minimum": 0, "maximum": 1000000, "default": 2000,
           "description": "point budget: RANSAC and the LM refinement use an even subsample of at most this many points of the cluster; the final inliers, c_c, c_h and protrusions use every point (0: all points)"}
       },
@@ -139,6 +143,8 @@ CylinderOptions cylinder_options(const nlohmann::json& config) {
   o.distance_threshold = c.number("ransac.distance_threshold");
   o.normal_distance_weight = c.number("ransac.normal_distance_weight");
   o.max_iterations = c.integer("ransac.max_iterations");
+  o.min_normal_angle_deg = c.number("ransac.min_normal_angle_deg");
+  o.max_radius_mismatch = c.number("ransac.max_radius_mismatch");
   o.max_points = c.integer("ransac.max_points");
   o.min_inlier_ratio = c.number("min_inlier_ratio");
   o.min_arc_deg = c.number("min_arc_deg");

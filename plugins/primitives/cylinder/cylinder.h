@@ -43,7 +43,13 @@ struct CylinderOptions {
   double radius_max = 0.15;           // m
   double distance_threshold = 0.005;  // RANSAC and final inlier distance to the surface, m
   double normal_distance_weight = 0.1;
-  int max_iterations = 1000;      // RANSAC
+  int max_iterations = 1000;  // RANSAC draws at most (a rejected sample counts as one)
+  // A RANSAC sample gives no hypothesis (scored as no inlier) when its two normals are within
+  // this angle, degrees (0: off) ...
+  double min_normal_angle_deg = 20.0;
+  // ... or when its second point's distance to the hypothesised axis differs from the radius by
+  // more than this fraction of the radius (0: off).
+  double max_radius_mismatch = 0.15;
   int max_points = 2000;          // RANSAC and LM on an even subsample of at most this many
                                   // points (0: all); final inliers, c_h, protrusions: all
   double min_inlier_ratio = 0.4;  // inliers / cluster points
@@ -91,6 +97,12 @@ bool bounded_count_keeps_ransac_decisions(const std::vector<Eigen::Vector3d>& po
                                           const std::vector<std::vector<float>>& hypotheses,
                                           double normal_distance_weight, double threshold,
                                           std::size_t* unfinished);
+// Test hook: whether RANSAC scores the hypothesis of the sample (p1, n1), (p2, n2) under
+// `options` (radius limits and the sample checks): false when PCL gives no model or the sample
+// checks reject it.
+bool sample_gives_hypothesis(const Eigen::Vector3d& p1, const Eigen::Vector3d& n1,
+                             const Eigen::Vector3d& p2, const Eigen::Vector3d& n2,
+                             const CylinderOptions& options);
 }  // namespace cylinder_detail
 
 // The plugin factory.

@@ -79,6 +79,8 @@ FitScratch& fit_scratch() {
 //   the counts.
 // - With bound_by_best, a count that can no longer beat the best so far stops early (RANSAC only
 //   asks whether it does); bounded_count_keeps_ransac_decisions() checks that.
+// and one that changes them: with set_sample_checks, a sample that cannot be one cylinder is
+// scored as no inlier without being counted (computeModelCoefficients, plausible_sample).
 class SeededCylinderModel : public plugin_support::SeededModel<Model> {
  public:
   using plugin_support::SeededModel<Model>::SeededModel;
@@ -91,9 +93,30 @@ class SeededCylinderModel : public plugin_support::SeededModel<Model> {
     build_cells(cell);
   }
 
+  // Sample checks (CylinderOptions::min_normal_angle_deg, max_radius_mismatch; 0 turns each
+  // off). Kept with the model, set for each fit.
+  void set_sample_checks(double min_normal_angle_deg, double max_radius_mismatch) {
+    max_normal_cos_ =
+        min_normal_angle_deg > 0.0 ? std::cos(min_normal_angle_deg * M_PI / 180.0) : INFINITY;
+    max_radius_mismatch_ = max_radius_mismatch > 0.0 ? max_radius_mismatch : INFINITY;
+  }
+
+  // PCL's hypothesis from two points and their normals: the axis along the common perpendicular
+  // of the two normal lines (n1 x n2), through the foot of the first; the radius is the first
+  // point's distance to it. A sample that fails the checks (plausible_sample) comes back as a
+  // model of radius -1, which countWithinDistance scores as no inlier without visiting a point:
+  // RANSAC counts the draw toward its stopping rule and max_iterations, as it counts any sample
+  // that is not all inliers.
+  bool computeModelCoefficients(const pcl::Indices& samples,
+                                Eigen::VectorXf& coeff) const override {
+    if (!Model::computeModelCoefficients(samples, coeff)) return false;
+    if (!plausible_sample(samples, coeff)) coeff[6] = -1.0f;
+    return true;
+  }
+
   std::size_t countWithinDistance(const Eigen::VectorXf& coeff,
                                   const double threshold) const override {
-    if (!isModelValid(coeff)) return 0;
+    if (!(coeff[6] > 0.0f) || !isModelValid(coeff)) return 0;
     const Eigen::Vector4f line_pt(coeff[0], coeff[1], coeff[2], 0.0f);
     const Eigen::Vector4f line_dir(coeff[3], coeff[4], coeff[5], 0.0f);
     const float ptdotdir = line_pt.dot(line_dir);
@@ -176,6 +199,25 @@ class SeededCylinderModel : public plugin_support::SeededModel<Model> {
   }
 
  private:
+  // Whether the sample's hypothesis `coeff` can be a cylinder through both points:
+  // - the normals are not within the minimum angle of each other (parallel or opposite): their
+  //   cross product, the axis, is then mostly noise; two normals of one plane patch are such a
+  //   pair, and the cylinder they give lies in the plane;
+  // - the second point lies at the radius from the axis, within the allowed fraction (its
+  //   normal line meets the axis by construction, at any distance).
+  bool plausible_sample(const pcl::Indices& samples, const Eigen::VectorXf& coeff) const {
+    const Eigen::Vector3f n1 = (*normals_)[samples[0]].getNormalVector3fMap();
+    const Eigen::Vector3f n2 = (*normals_)[samples[1]].getNormalVector3fMap();
+    if (std::abs(n1.dot(n2)) > max_normal_cos_ * n1.norm() * n2.norm()) return false;
+    if (!std::isfinite(max_radius_mismatch_)) return true;
+    const Eigen::Vector3f point = coeff.head<3>(), dir = coeff.segment<3>(3);
+    const Eigen::Vector3f p2 = (*input_)[samples[1]].getVector3fMap();
+    const float r2 = (p2 - point).cross(dir).norm() / dir.norm();
+    return std::abs(r2 - coeff[6]) <= max_radius_mismatch_ * coeff[6];
+  }
+
+  double max_normal_cos_ = INFINITY;       // |n1 . n2| above this: near-parallel normals
+  double max_radius_mismatch_ = INFINITY;  // |r2 - r| above this times r: not one cylinder
   bool bound_ = false;
   mutable std::size_t best_ = 0;  // the highest count returned since bound_by_best(true)
 
@@ -649,6 +691,7 @@ class CylinderFit {
     model.setInputNormals(s_.normals);
     model.setNormalDistanceWeight(o_.normal_distance_weight);
     model.setRadiusLimits(o_.radius_min, o_.radius_max);
+    model.set_sample_checks(o_.min_normal_angle_deg, o_.max_radius_mismatch);
     model.bound_by_best(true);
     if (!r_.ransac.compute(model, o_.distance_threshold, o_.max_iterations)) {
       set_failure(result_.status, Status::Code::kNoModel, kFailure,
@@ -902,6 +945,17 @@ bool bounded_count_keeps_ransac_decisions(const std::vector<Eigen::Vector3d>& po
   }
   if (unfinished != nullptr) *unfinished = short_counts;
   return same;
+}
+
+bool sample_gives_hypothesis(const Eigen::Vector3d& p1, const Eigen::Vector3d& n1,
+                             const Eigen::Vector3d& p2, const Eigen::Vector3d& n2,
+                             const CylinderOptions& options) {
+  const auto model =
+      test_model({p1, p2}, {n1, n2}, options.normal_distance_weight, options.distance_threshold);
+  model->setRadiusLimits(options.radius_min, options.radius_max);
+  model->set_sample_checks(options.min_normal_angle_deg, options.max_radius_mismatch);
+  Eigen::VectorXf coeff;
+  return model->computeModelCoefficients({0, 1}, coeff) && coeff[6] > 0.0f;
 }
 
 }  // namespace cylinder_detail
