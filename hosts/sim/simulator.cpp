@@ -188,6 +188,8 @@ struct Simulator::Impl {
       d->ctrl[act_finger[f]] = preshape > 0 ? preshape : -kFingerGoalPast;
     }
     mj_forward(m, d);
+    // The initial state is placed, not simulated: MuJoCo's warnings count from the first step.
+    clear_warnings();
   }
 
   int steps = 0;  // since the last reset
@@ -364,6 +366,12 @@ struct Simulator::Impl {
     }
     return false;
   }
+  void clear_warnings() {
+    for (mjWarningStat& w : d->warning) w = mjWarningStat{};
+  }
+  // The approach stopped at a contact of a state that stable physics reached (or the pre-grasp
+  // itself): the collision holds even if the step that found it overflowed MuJoCo's buffers.
+  bool hit_before_unstable = false;  // of the last run
 
   Snapshot snapshot() const;
   GraspResult run(const Grasp& grasp, int target, Snapshot* before, Snapshot* after);
@@ -404,11 +412,13 @@ bool Simulator::Impl::approach(const Grasp& grasp, int target, GraspResult& r) {
         std::clamp(static_cast<double>(k - settle + 1) / std::max(1, moving), 0.0, 1.0);
     const Eigen::Vector3d goal = from + s * (to - from);
     for (int i = 0; i < 3; ++i) d->ctrl[act_slide[i]] = goal[i];
+    const bool stable = !unstable();  // up to the state this step starts from
     step();
-    const std::string hit = foreign_contact(target);
+    const std::string hit = foreign_contact(target);  // the contacts of that state
     if (!hit.empty()) {
       r.cause = Cause::kApproachCollision;
       r.hit = hit;
+      hit_before_unstable = stable;
       return false;
     }
   }
@@ -459,6 +469,7 @@ GraspResult Simulator::Impl::run(const Grasp& grasp, int target, Snapshot* befor
                                  Snapshot* after) {
   const double cpu0 = thread_cpu_s();
   GraspResult r;
+  hit_before_unstable = false;
   reset(grasp, grasp.pose);
   r.object_width = width_between_fingers(grasp, target);
   const double omega = opening();
@@ -486,7 +497,7 @@ GraspResult Simulator::Impl::run(const Grasp& grasp, int target, Snapshot* befor
   } else if (before) {
     *before = snapshot();
   }
-  if (unstable()) r.cause = Cause::kSimulationError;
+  if (unstable() && !hit_before_unstable) r.cause = Cause::kSimulationError;
   r.success = r.cause == Cause::kNone;
   r.lift_height = lowest_point(target);
   r.end_time = d->time;

@@ -217,6 +217,42 @@ TEST(Simulation, ABoxLyingFlatOnTheTableStaysAtRest) {
   EXPECT_NEAR(r.lift_height, 0.0, 0.001);  // still resting on the table
 }
 
+// A hand that starts inside an object of many convex pieces (a scan cut into cells, here 216
+// small spheres filling the palm at the pre-grasp): each piece is a contact, 864 constraint
+// rows against MuJoCo's 600, so the first step overflows. The contacts themselves are complete:
+// the grasp is an approach collision with that object, not a simulation error.
+TEST(Simulation, AHandStartedInsideAManyPieceObjectIsAnApproachCollision) {
+  SimScene scene = one_box({0.02, 0.02, 0.02}, {0.0, 0.35, 0.02}, 0.1);  // the target, aside
+  const Pipeline pipeline("", "mico");
+  const HandVolume hand = pipeline.robot->hand_volume();
+  GraspRequest q;  // top-down at the table's centre
+  q.g_p = {0, 0, 0.10};
+  q.approach = -Eigen::Vector3d::UnitZ();
+  q.closing = Eigen::Vector3d::UnitX();
+  const Grasp g = pipeline.robot->make_grasp(q);
+  const Eigen::Affine3d world_from_tool(g.pre_grasp);
+  constexpr int kCells = 6;  // per axis, inside 80 % of the palm
+  const Eigen::Vector3d step = 2 * 0.8 * hand.palm.half_size / kCells;
+  SimObject pieces;
+  pieces.id = 1;
+  pieces.mass = 0.2;
+  for (int i = 0; i < kCells * kCells * kCells; ++i) {
+    const Eigen::Vector3d cell(i % kCells, (i / kCells) % kCells, i / (kCells * kCells));
+    Part p;
+    p.type = Part::Type::kSphere;
+    p.size.x() = 0.3 * step.minCoeff();
+    p.position = world_from_tool * (hand.palm.center - 0.8 * hand.palm.half_size +
+                                    (cell.array() + 0.5).matrix().cwiseProduct(step));
+    pieces.parts.push_back(p);
+  }
+  pieces.center_of_mass = world_from_tool * hand.palm.center;
+  scene.objects.push_back(pieces);
+  Simulator sim(scene, hand, ExecuteOptions{});
+  const GraspResult r = sim.execute(g, 0);
+  EXPECT_EQ(r.cause, Cause::kApproachCollision) << to_string(r.cause);
+  EXPECT_EQ(r.hit, "object 1");
+}
+
 // The simulated hand is the adapter's hand volume: for every shipped gripper, a grasp whose
 // hand (by the strategies' clearance arithmetic, common/support_clearance.h) ends 3 mm above
 // the table sweeps free in MuJoCo, and the same grasp 6 mm lower meets the table. From the
