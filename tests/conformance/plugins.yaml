@@ -53,6 +53,25 @@ plugins:
       - {shape: box, center: [0.0, 0.0, 0.1], size: [0.06, 0.095, 0.2]}
     tolerances: {grasp_distance: 0.2}
     degenerate_may_fit: [coplanar]
+  # The strategies beyond the paper on the kit's plain cylinders, which have neither a handle nor
+  # an opening: every check runs, and each sample lists its group as missing with a reason
+  # (tests/strategies/test_handle_and_rim.cpp runs the same checks on mugs and cups).
+  - name: cylinder_handle
+    kind: grasp_strategy
+    primitive: cylinder
+    samples:
+      - {shape: cylinder, center: [0.0, 0.0, 0.06], axis: [0, 0, 1], radius: 0.035, height: 0.12}
+      - {shape: cylinder, center: [0.05, 0.0, 0.03], axis: [1, 0, 0], radius: 0.03, height: 0.15, seed: 3}
+    tolerances: {grasp_distance: 0.12}
+    expect_grasps: false
+  - name: cylinder_rim
+    kind: grasp_strategy
+    primitive: cylinder
+    samples:
+      - {shape: cylinder, center: [0.0, 0.0, 0.06], axis: [0, 0, 1], radius: 0.035, height: 0.12}
+      - {shape: cylinder, center: [0.0, 0.0, 0.05], axis: [0, 0, 1], radius: 0.06, height: 0.1}
+    tolerances: {grasp_distance: 0.12}
+    expect_grasps: false
   - name: parallel_gripper
     kind: robot
   - name: mico

@@ -1,0 +1,3 @@
+#include "cylinder_handle.h"
+
+PRIMGRASP_PLUGIN(primgrasp::cylinder_handle_descriptor)

@@ -1,0 +1,3 @@
+#include "cylinder_rim.h"
+
+PRIMGRASP_PLUGIN(primgrasp::cylinder_rim_descriptor)
