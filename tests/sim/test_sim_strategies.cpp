@@ -3,6 +3,7 @@
 // mugs and cups, `handle` and `rim` grasps that the simulated MICO executes through the same
 // path as the paper's (approach, close, lift, 60 s hold).
 #include <cstdio>
+#include <fstream>
 #include <string>
 #include <vector>
 
@@ -94,7 +95,7 @@ TEST(SimulatedStrategies, HandleAndRimGraspsOfMugsAndCupsHold) {
 // yaws the test above does not use, with the three grippers of the execution benchmark; per
 // view the handle and rim grasps and, for comparison, the first grasp of Table III's order.
 TEST(SimulatedStrategies, DISABLED_SweepOfViewsAndGrippers) {
-  const std::vector<Case> objects = {
+  std::vector<Case> objects = {
       cases()[0],
       cases()[1],
       cases()[3],
@@ -107,11 +108,15 @@ TEST(SimulatedStrategies, DISABLED_SweepOfViewsAndGrippers) {
       {"paper_cup",
        R"({"type": "cylinder", "radius": 0.0425, "height": 0.11, "open_top": true, "wall": 0.001)",
        "rim"}};
+  const std::string scan = PRIMGRASP_SHARED_DATA_DIR "/meshes/ycb/mug/textured.obj";
+  if (std::ifstream(scan).good()) {  // the YCB mug's scan (shared data, not in the repository)
+    objects.push_back(
+        {"mug", R"({"type": "mesh", "file": ")" + scan + R"(", "class": "cylinder")", "handle"});
+  }
   for (const char* robot : {"mico", "franka_hand", "robotiq_2f85"}) {
     const Pipeline pipeline("", robot, kStrategies);
     for (const Case& c : objects) {
       for (const std::string label : {"handle", "rim", "paper"}) {
-        if (label == "rim" && c.object.find("open_top") == std::string::npos) continue;
         for (int yaw : {-135, -90, -45, 30, 45, 90, 135, 180}) {
           Case one = c;
           one.label = label;
