@@ -19,6 +19,7 @@ struct PlaneScratch {
   std::vector<int> sample;        // input indices RANSAC scores its hypotheses on
   std::vector<int> inliers;       // input indices
   std::vector<int> remaining;     // input indices: the finite points no tried plane holds
+  std::vector<int> largest;       // input indices: the largest plane's inliers
   std::vector<float> sx, sy, sz;  // the scored points' coordinates, one array per axis
 };
 
@@ -313,10 +314,8 @@ bool cropped_support(const PointCloud& cloud, const SupportPlaneOptions& options
   }
   if (nothing_below(cloud, s.finite, n, d, threshold)) return true;
   const Under under{n, largest.mean(), max_height};
-  const std::vector<int> largest_inliers = s.inliers;  // next_support reuses s.inliers
-  if (!next_support(cloud, options, threshold, &under, s, n, d, extent)) {
-    s.inliers = largest_inliers;
-  }
+  s.largest = s.inliers;  // next_support reuses s.inliers; both keep their capacity
+  if (!next_support(cloud, options, threshold, &under, s, n, d, extent)) s.inliers.swap(s.largest);
   return true;
 }
 }  // namespace
