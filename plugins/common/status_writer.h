@@ -6,10 +6,18 @@
 
 #include <cstdarg>
 #include <cstdio>
+#include <string>
 
 #include "primgrasp/status.h"
 
 namespace primgrasp::plugin_support {
+
+// A length for a message, in metres at millimetre precision: "0.120 m".
+inline std::string metres(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f m", v);
+  return text;
+}
 
 // status = {code, prefix + printf(format, ...)}; the formatted part is cut at 255 characters
 // (the in-tree messages are one line, below 120).

@@ -42,6 +42,20 @@ inline double finger_half_height(const HandVolume& hand, const Eigen::Matrix4d& 
   return pose.topLeftCorner<3, 3>().row(2).cwiseAbs().dot(hand.fingers[0].half_size);
 }
 
+// How far past g_p, along the unit `approach`, the fingertips of grasp `g` reach (the farthest
+// point of its finger boxes), m.
+inline double fingertip_reach(const Grasp& g, const HandVolume& hand,
+                              const Eigen::Vector3d& approach) {
+  const Eigen::Matrix3d rot = g.pose.topLeftCorner<3, 3>();
+  const Eigen::Vector3d origin = g.pose.topRightCorner<3, 1>();
+  double depth = -std::numeric_limits<double>::infinity();
+  for (const HandBox& b : hand.fingers) {
+    const double centre = (rot * b.center + origin - g.g_p).dot(approach);
+    depth = std::max(depth, centre + (rot.transpose() * approach).cwiseAbs().dot(b.half_size));
+  }
+  return depth;
+}
+
 // The height of the support under a cluster: the base frame's z = 0, the table top when the frame
 // comes from the support plane, if the cluster stands on or above it (its lowest point at most
 // 2 cm below: noise and the plane's error); NaN (no known support, the grasps stay as they are)

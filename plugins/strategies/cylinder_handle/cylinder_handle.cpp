@@ -3,7 +3,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 #include <utility>
@@ -12,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "common/plugin_config.h"
+#include "common/status_writer.h"
 #include "common/support_clearance.h"
 #include "primgrasp/plugin_descriptor.h"
 
@@ -35,13 +35,6 @@ const char* const kSchema = R"json({
 })json";
 
 const char* const kLabel = "handle";
-
-// "0.120 m" (millimetre precision).
-std::string metres(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3f m", v);
-  return text;
-}
 
 GraspSet missing(MissingGraspReason reason, std::string message) {
   GraspSet out;
@@ -132,18 +125,6 @@ Handle measure_handle(const PrimitiveModel& model, const Cluster& cluster, const
   return h;
 }
 
-// How far past g_p, along the approach, the fingertips of `g` reach, m.
-double tip_depth(const Grasp& g, const HandVolume& hand, const Eigen::Vector3d& approach) {
-  const Eigen::Matrix3d rot = g.pose.topLeftCorner<3, 3>();
-  const Eigen::Vector3d origin = g.pose.topRightCorner<3, 1>();
-  double depth = -std::numeric_limits<double>::infinity();
-  for (const HandBox& b : hand.fingers) {
-    const double centre = (rot * b.center + origin - g.g_p).dot(approach);
-    depth = std::max(depth, centre + (rot.transpose() * approach).cwiseAbs().dot(b.half_size));
-  }
-  return depth;
-}
-
 // The request at radius `s` (from the axis, along d) on the handle's middle.
 GraspRequest handle_request(const AxisFrame& f, const Handle& h, double s) {
   GraspRequest r;
@@ -177,14 +158,15 @@ GraspSet handle_grasp(const PrimitiveModel& model, const Cluster& cluster,
   if (!trial.pose.allFinite()) {
     return missing(MissingGraspReason::kRobotRefused, "the robot adapter's grasp is not finite");
   }
-  const double reach = tip_depth(trial, hand, r.approach);
+  const double reach = plugin_support::fingertip_reach(trial, hand, r.approach);
   const double s = std::max(h.s_out, f.r + o.body_clearance + reach);
   const double held = h.s_out - (s - reach);
   if (!(held >= o.min_grip_depth)) {
     return missing(MissingGraspReason::kOther,
-                   "the fingers hold " + metres(std::max(0.0, held)) +
-                       " of the handle, less than " + "min_grip_depth " + metres(o.min_grip_depth) +
-                       " (its outside is " + metres(h.s_out - f.r) + " off the body)");
+                   "the fingers hold " + plugin_support::metres(std::max(0.0, held)) +
+                       " of the handle, less than " + "min_grip_depth " +
+                       plugin_support::metres(o.min_grip_depth) + " (its outside is " +
+                       plugin_support::metres(h.s_out - f.r) + " off the body)");
   }
   r = handle_request(f, h, s);
   const double limit =

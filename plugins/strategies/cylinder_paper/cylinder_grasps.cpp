@@ -1,12 +1,12 @@
 // Grasp generation for cylindrical objects, Table III.
 #include <cmath>
-#include <cstdio>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include <Eigen/Geometry>
 
+#include "common/status_writer.h"
 #include "common/support_clearance.h"
 #include "cylinder_paper.h"
 #include "primgrasp/thread_scratch.h"
@@ -23,13 +23,6 @@ void request(GraspRequest& r, GraspKind kind, const char* label, const Eigen::Ve
   r.approach = approach;
   r.closing = closing;
   r.object_width = width;
-}
-
-// "0.120 m" (millimetre precision).
-std::string metres(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3f m", v);
-  return text;
 }
 
 void missing(GraspSet& out, const char* label, MissingGraspReason reason, std::string message) {
@@ -133,8 +126,8 @@ GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderGraspOptions
   } else if (wide) {
     // Pinch grasp: g_p = c_c + c_r y + c_h/2 z, g_{1,2} = g'_p -/+ Omega/2 y; the fingers hold
     // the rim, whose thickness is pinch_wall. Side and Top would close across the diameter.
-    const std::string why =
-        "diameter " + metres(2 * v.c_r) + " wider than Omega " + metres(omega) + " (pinch instead)";
+    const std::string why = "diameter " + plugin_support::metres(2 * v.c_r) + " wider than Omega " +
+                            plugin_support::metres(omega) + " (pinch instead)";
     missing(out, "side", MissingGraspReason::kWiderThanGripper, why);
     missing(out, "top", MissingGraspReason::kWiderThanGripper, why);
     request(requests.next(), GraspKind::kPinch, "pinch", v.c_c + v.c_r * y + v.c_h / 2 * z, -z, y,

@@ -13,6 +13,7 @@
 #include <Eigen/Geometry>
 
 #include "common/plugin_config.h"
+#include "common/status_writer.h"
 #include "common/support_clearance.h"
 #include "primgrasp/plugin_descriptor.h"
 
@@ -48,13 +49,6 @@ constexpr double kFingerMargin = 0.002;  // m the inner finger keeps off the inn
 // m beyond the fitted radius a point still counts as the wall (a handle starts farther out,
 // the cylinder's protrusion.min_gap)
 constexpr double kWallTolerance = 0.005;
-
-// "0.120 m" (millimetre precision).
-std::string metres(double v) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3f m", v);
-  return text;
-}
 
 GraspSet missing(MissingGraspReason reason, std::string message) {
   GraspSet out;
@@ -175,18 +169,6 @@ bool finger_fits_inside(const HandVolume& hand, double r, double wall) {
   return true;
 }
 
-// How far past g_p, along the approach, the fingertips of `g` reach, m.
-double tip_depth(const Grasp& g, const HandVolume& hand, const Eigen::Vector3d& approach) {
-  const Eigen::Matrix3d rot = g.pose.topLeftCorner<3, 3>();
-  const Eigen::Vector3d origin = g.pose.topRightCorner<3, 1>();
-  double depth = -std::numeric_limits<double>::infinity();
-  for (const HandBox& b : hand.fingers) {
-    const double centre = (rot * b.center + origin - g.g_p).dot(approach);
-    depth = std::max(depth, centre + (rot.transpose() * approach).cwiseAbs().dot(b.half_size));
-  }
-  return depth;
-}
-
 // The pinch at the near rim; g_p raised so that the fingertips stay `wall` + 5 mm above the
 // inside bottom of a shallow container.
 GraspSet rim_grasp(const CylinderView& v, double top, const CylinderRimOptions& o,
@@ -203,10 +185,10 @@ GraspSet rim_grasp(const CylinderView& v, double top, const CylinderRimOptions& 
     return missing(MissingGraspReason::kRobotRefused, "the robot adapter's grasp is not finite");
   }
   const double depth = v.c_h - o.wall - 0.005;  // inside, from the rim to above the bottom
-  const double reach = tip_depth(trial, robot.hand_volume(), r.approach);
+  const double reach = plugin_support::fingertip_reach(trial, robot.hand_volume(), r.approach);
   if (depth < plugin_support::kMinFingerOverlap) {
-    return missing(MissingGraspReason::kOther,
-                   "the container is " + metres(v.c_h) + " deep: too shallow to hold its wall");
+    return missing(MissingGraspReason::kOther, "the container is " + plugin_support::metres(v.c_h) +
+                                                   " deep: too shallow to hold its wall");
   }
   if (reach > depth) r.g_p += (reach - depth) * v.a;
   const double limit = plugin_support::top_raise_limit(robot, r);
@@ -257,7 +239,7 @@ GraspSet cylinder_rim_grasps(const PrimitiveModel& model, const Cluster& cluster
   if (!closed.empty()) return missing(MissingGraspReason::kFaceNotFound, closed);
   if (!(v.c_r > options.wall) || !finger_fits_inside(robot.hand_volume(), v.c_r, options.wall)) {
     return missing(MissingGraspReason::kOther, "the opening, radius " +
-                                                   metres(v.c_r - options.wall) +
+                                                   plugin_support::metres(v.c_r - options.wall) +
                                                    ", is too narrow for a finger inside");
   }
   return rim_grasp(v, view.top, options, robot, support);
