@@ -68,9 +68,9 @@ std::string process_section(const ProcessFigures& f, const RunRecord* in_memory_
         "transparent huge pages), which a host embedding the library chooses for itself. The "
         "batch row's CPU per frame is what a run of "
      << f.batch_frames << " frames takes beyond a run of one, divided by " << f.batch_frames - 1
-     << " (median of 3 pairs of runs); the whole-process row is dominated by loading the "
-        "plugins, whose PCL libraries (the cylinder's normal estimation pulls in "
-        "pcl_segmentation, features and search) cost ~130k symbol relocations.\n\n";
+     << " (median of 3 pairs of runs). In the whole-process row, what a process adds to the "
+        "frame is mostly loading the core and the default plugins, which link PCL's common and "
+        "sample_consensus libraries only.\n\n";
   return md.str();
 }
 

@@ -6,6 +6,10 @@ primgrasp_add_test(test_cylinder
   LABELS cylinder)
 # LoadsAsPlugin loads the module from the build tree.
 add_dependencies(test_cylinder pg_primitive_cylinder)
+primgrasp_add_test(test_knn_normals
+  SOURCES test_knn_normals.cpp
+  LIBS pg_primitive_cylinder_impl pg::pcl
+  LABELS cylinder)
 primgrasp_add_test(test_cylinder_scene
   SOURCES test_cylinder_scene.cpp
   LIBS primgrasp_core nlohmann_json::nlohmann_json Eigen3::Eigen

@@ -18,16 +18,15 @@
 #include "common/point_budget.h"
 #include "common/ransac.h"
 #include "common/status_writer.h"
-#include <pcl/features/normal_3d.h>
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 #include <pcl/sample_consensus/sac_model_cylinder.h>
-#include <pcl/search/kdtree.h>
 
 #include "cylinder.h"
 #include "primgrasp/point_grid.h"
 #include "primgrasp/thread_scratch.h"
 #include "cylinder_residuals.h"
+#include "knn_normals.h"
 #include "protrusion.h"
 
 namespace primgrasp {
@@ -53,6 +52,8 @@ struct FitScratch {
   std::vector<Eigen::Vector2d> flat, use;  // circle_about_axis
   std::vector<double> res, sorted;         // residuals, their sorted copy
   cylinder_detail::Protrusion protrusion;
+  cylinder_detail::KnnScratch knn;  // estimate_normals, for a cluster without normals
+  std::vector<Eigen::Vector3f> estimated;
   // circle_about_axis' least squares: up to kInlineRows rows in storage of that capacity (no
   // heap, whatever the row count of the round), more in heap matrices.
   static constexpr int kInlineRows = 2048;
@@ -625,7 +626,8 @@ class CylinderFit {
   }
 
   // Step 2: the points as PCL's cloud; the cluster's normals when it has one finite normal per
-  // point, else pcl::NormalEstimation's; the points with a finite normal.
+  // point, else those of each point's normal_neighbors nearest (knn_normals.h); the points with
+  // a finite normal.
   bool estimate_normals() {
     pcl::PointCloud<pcl::PointXYZ>& cloud = *s_.cloud;
     cloud.clear();
@@ -637,12 +639,13 @@ class CylinderFit {
     if (has_normals()) {
       copy_normals();
     } else {
+      cylinder_detail::knn_normals(
+          pts_, std::min<int>(o_.normal_neighbors, static_cast<int>(n_) - 1), s_.knn, s_.estimated);
       s_.normals->clear();
-      pcl::NormalEstimation<pcl::PointXYZ, pcl::Normal> estimation;
-      estimation.setInputCloud(s_.cloud);
-      estimation.setSearchMethod(std::make_shared<pcl::search::KdTree<pcl::PointXYZ>>());
-      estimation.setKSearch(std::min<int>(o_.normal_neighbors, static_cast<int>(n_) - 1));
-      estimation.compute(*s_.normals);
+      s_.normals->reserve(n_);
+      for (const Eigen::Vector3f& m : s_.estimated) {
+        s_.normals->push_back(pcl::Normal(m.x(), m.y(), m.z()));
+      }
     }
     pcl::Indices& usable = s_.usable;
     usable.clear();
