@@ -296,6 +296,10 @@ std::vector<Case> cases() {
   c.push_back({"PrimitiveOf2000Characters", 2,
                "`primitives\\[0\\]`: expected a string of at most 64 characters",
                check("primitives: [" + std::string(2000, 'b') + "]\n")});
+  // valijson's uniqueItems reported each of the 8 million equal pairs: 9 s and 1.7 GB.
+  c.push_back({"PrimitivesOf4000EmptyItems", 2,
+               "`primitives`: expected a list of 1 to 32 names, got a list of 4000 items",
+               check("primitives: [sphere" + std::string(4000, ',') + "]\n")});
   c.push_back({"ConfigValueNotUtf8", 2, "`robot`: a value that is not valid UTF-8, at .*c.yaml:1",
                check("robot: par\x90llel\n")});
   c.push_back({"SceneValueNotUtf8", 2,

@@ -218,5 +218,39 @@ TEST(YamlSchema, DefaultsThatNestWithoutEndAreRefused) {
   EXPECT_EQ(validate_json(nlohmann::json::object(), ref, "t")["a"]["x"], 2);
 }
 
+// Long and repeating lists are refused before valijson, whose uniqueItems reports every equal
+// pair: 4000 empty items made 8 million reports (9 s, 1.7 GB) before the check. Each case here
+// is a list of at least 20000 items, so without the check it would not end within ctest's time.
+TEST(YamlSchema, LongOrRepeatingListsAreRefusedInOnePass) {
+  const nlohmann::json schema = nlohmann::json::parse(R"({
+    "type": "object",
+    "properties": {
+      "names": {"type": "array", "minItems": 1, "maxItems": 32, "uniqueItems": true,
+                "items": {"type": "string"}},
+      "any": {"type": "array", "uniqueItems": true},
+      "few": {"type": "array", "maxItems": 2}
+    }
+  })");
+  auto error = [&](const std::string& yaml) {
+    try {
+      validate_yaml(parse_yaml_string(yaml, "deploy.yaml"), schema, "deploy.yaml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_EQ(error("names: [a" + std::string(20000, ',') + "]\n"),
+            "`names`: expected a list of 1 to 32 names, got a list of 20000 items, at "
+            "deploy.yaml:1");
+  EXPECT_EQ(error("\nany: [x" + std::string(20000, ',') + "]\n"),
+            "`any`: expected a list without repeats, got null twice, at deploy.yaml:2");
+  // Numbers by value, as JSON Schema compares them: 1 and 1.0 are one number.
+  EXPECT_EQ(error("any: [3, 1, 2.5, 1.0]\n"),
+            "`any`: expected a list without repeats, got 1.0 twice, at deploy.yaml:1");
+  EXPECT_EQ(error("any: [1, \"1\", [1], {a: 1}]\n"), "(no error)");
+  EXPECT_EQ(error("few: [1, 2, 3]\n"),
+            "`few`: expected a list of at most 2 items, got a list of 3 items, at deploy.yaml:1");
+}
+
 }  // namespace
 }  // namespace primgrasp::config

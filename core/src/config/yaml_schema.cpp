@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 #include <cstdint>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -13,6 +14,7 @@
 #include <mutex>
 #include <optional>
 #include <regex>
+#include <set>
 #include <sstream>
 #include <string_view>
 #include <unordered_map>
@@ -403,14 +405,20 @@ std::string type_phrase(const std::string& type, const json& s, const json& root
     std::string out = "a list";
     const bool fixed =
         s.contains("minItems") && s.contains("maxItems") && s["minItems"] == s["maxItems"];
+    const bool at_least = s.contains("minItems") && s["minItems"].get<int>() > 0;
+    const bool counted = fixed || at_least || s.contains("maxItems");
     if (fixed) {
       out += " of " + s["minItems"].dump();
-    } else if (s.contains("minItems") && s["minItems"].get<int>() > 0) {
+    } else if (at_least && s.contains("maxItems")) {
+      out += " of " + s["minItems"].dump() + " to " + s["maxItems"].dump();
+    } else if (at_least) {
       out += " of at least " + s["minItems"].dump();
+    } else if (s.contains("maxItems")) {
+      out += " of at most " + s["maxItems"].dump();
     }
     if (s.contains("items") && s["items"].is_object()) {
-      out += (fixed || s.contains("minItems") ? " " : " of ") + plural_of(s["items"], root);
-    } else if (fixed) {
+      out += (counted ? " " : " of ") + plural_of(s["items"], root);
+    } else if (counted) {
       out += " items";
     }
     return out;
@@ -426,6 +434,24 @@ std::string expected_phrase(const json& s, const json& root) {
     out += (i ? " or " : "") + type_phrase(t[i], s, root);
   }
   return out;
+}
+
+// The first item of `array` equal to an earlier one (numbers by value, so 1 and 1.0 are one),
+// or null: n log n, where comparing every pair would be quadratic in a hostile list.
+const json* first_repeat(const json& array) {
+  std::set<std::string> seen;
+  for (const json& item : array) {
+    std::string key;
+    if (item.is_number()) {
+      char buf[40];
+      std::snprintf(buf, sizeof buf, "n%.17g", item.get<double>());
+      key = buf;
+    } else {
+      key = item.dump();
+    }
+    if (!seen.insert(std::move(key)).second) return &item;
+  }
+  return nullptr;
 }
 
 std::string found_phrase(const json& v) {
@@ -501,12 +527,8 @@ std::optional<Problem> explain(const json& v, const json& s, const json& root) {
     }
   }
   if (v.is_array() && s.value("uniqueItems", false)) {
-    for (std::size_t i = 0; i < v.size(); ++i) {
-      for (std::size_t j = 0; j < i; ++j) {
-        if (v[i] == v[j]) {
-          return Problem{"expected a list without repeats, got " + v[i].dump() + " twice", {}};
-        }
-      }
+    if (const json* repeat = first_repeat(v)) {
+      return Problem{"expected a list without repeats, got " + repeat->dump() + " twice", {}};
     }
   }
   if (v.is_array()) {
@@ -630,7 +652,28 @@ std::size_t string_limit(const json& s, const json& root) {
   return pattern ? std::min(limit, kMaxPatternInput) : limit;
 }
 
-// String lengths first, so that no long string reaches std::regex (valijson's `pattern`).
+// A list longer than its schema's maxItems, or with a repeat where uniqueItems holds: the
+// message validation gives, at the list's line.
+void check_list(const json& v, const json& s, const json& root, const Path& path,
+                const std::string& source, const std::string& prefix, const Marks* marks) {
+  if (!s.is_object()) return;
+  const auto where = [&] { return ", at " + line_of(path, false, marks, source); };
+  if (s.contains("maxItems") && s["maxItems"].is_number_unsigned() &&
+      v.size() > s["maxItems"].get<std::size_t>()) {
+    throw ConfigError("`" + display(prefix, path) + "`: expected " + type_phrase("array", s, root) +
+                      ", got " + found_phrase(v) + where());
+  }
+  if (s.value("uniqueItems", false)) {
+    if (const json* repeat = first_repeat(v)) {
+      throw ConfigError("`" + display(prefix, path) + "`: expected a list without repeats, got " +
+                        repeat->dump() + " twice" + where());
+    }
+  }
+}
+
+// Sizes first: no long string reaches std::regex (valijson's `pattern`), and no long or
+// repeating list reaches valijson's `uniqueItems`, which reports every equal pair (a config of
+// 4000 empty items took 9 s and 1.7 GB before this check).
 void check_lengths(const json& v, const json& schema, const json& root, Path& path,
                    const std::string& source, const std::string& prefix, const Marks* marks) {
   const json& s = resolve_ref(schema, root);
@@ -643,6 +686,7 @@ void check_lengths(const json& v, const json& schema, const json& root, Path& pa
                         ", at " + line_of(path, false, marks, source));
     }
   } else if (v.is_array()) {
+    check_list(v, s, root, path, source, prefix, marks);
     for (std::size_t i = 0; i < v.size(); ++i) {
       path.push_back({std::to_string(i), true});
       check_lengths(v[i], child_schema(s, path.back(), root), root, path, source, prefix, marks);
