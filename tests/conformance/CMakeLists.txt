@@ -51,7 +51,8 @@ endforeach()
 set(pg_real_plugins pg_primitive_sphere pg_primitive_cylinder pg_primitive_box pg_robot_mico
   pg_robot_parallel_gripper
   pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
-  pg_grasp_strategy_cylinder_handle pg_grasp_strategy_cylinder_rim)
+  pg_grasp_strategy_cylinder_handle pg_grasp_strategy_cylinder_rim pg_primitive_superquadric
+  pg_grasp_strategy_superquadric_axes)
 
 primgrasp_add_test(test_conformance SOURCES test_conformance.cpp
   LIBS primgrasp_conformance yaml-cpp LABELS conformance)
