@@ -18,3 +18,8 @@ add_dependencies(test_sim_strategies pg_primitive_sphere pg_primitive_cylinder p
   pg_grasp_strategy_sphere_paper pg_grasp_strategy_cylinder_paper pg_grasp_strategy_box_paper
   pg_grasp_strategy_cylinder_handle pg_grasp_strategy_cylinder_rim pg_robot_mico
   pg_segmenter_euclidean)
+# The superquadric deployment executed on rendered ellipsoids.
+primgrasp_add_test(test_sim_superquadric SOURCES test_sim_superquadric.cpp LIBS pg_sim
+  LABELS sim)
+add_dependencies(test_sim_superquadric pg_primitive_superquadric
+  pg_grasp_strategy_superquadric_axes pg_robot_mico pg_segmenter_euclidean)
