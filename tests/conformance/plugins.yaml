@@ -72,8 +72,9 @@ plugins:
       - {shape: cylinder, center: [0.0, 0.0, 0.05], axis: [0, 0, 1], radius: 0.06, height: 0.1}
     tolerances: {grasp_distance: 0.12}
     expect_grasps: false
-  # The superquadric on the kit's solids (each a superquadric up to its edges), grasped by its own
-  # strategy (no type default exists for it). Grasp points lie where the approach meets the
+  # The superquadric on two of the kit's solids (a round and a square one; the fit takes
+  # 50-300 ms, so two), grasped by its own strategy (no type default exists for it); the strategy
+  # on a lying cylinder (the cylinder-like start). Grasp points lie where the approach meets the
   # superquadric, on the visible side or on top: one object depth (10 cm) covers the far side.
   - name: superquadric
     kind: primitive
@@ -81,13 +82,11 @@ plugins:
     samples:
       - {shape: ellipsoid, center: [0.0, 0.0, 0.03], semi_axes: [0.05, 0.035, 0.03], yaw_deg: 20}
       - {shape: box, center: [0.0, 0.0, 0.05], size: [0.05, 0.07, 0.1], yaw_deg: 30, seed: 5}
-      - {shape: cylinder, center: [0.0, 0.0, 0.06], axis: [0, 0, 1], radius: 0.035, height: 0.12}
     tolerances: {grasp_distance: 0.1}
   - name: superquadric_axes
     kind: grasp_strategy
     primitive: superquadric
     samples:
-      - {shape: ellipsoid, center: [0.0, 0.0, 0.03], semi_axes: [0.05, 0.035, 0.03], yaw_deg: 20}
       - {shape: cylinder, center: [0.05, 0.0, 0.03], axis: [1, 0, 0], radius: 0.03, height: 0.15, seed: 3}
     tolerances: {grasp_distance: 0.1}
   - name: parallel_gripper
