@@ -61,7 +61,7 @@ class Superquadric final : public Primitive {
   Band band() const override { return band_; }
   void fit_into(const Cluster& cluster, const FitContext& /*context*/,
                 FitResult& out) const override {
-    superquadric_detail::fit_superquadric(cluster.points, options_, out);
+    superquadric_detail::fit_superquadric(cluster, options_, out);
   }
   // The radial distance to the surface (common/superquadric_geometry.h): the Euclidean distance
   // on an ellipsoid's axes and on a sphere, an upper bound of it elsewhere.

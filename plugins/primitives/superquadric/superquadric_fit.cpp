@@ -19,6 +19,7 @@
 #include "common/point_budget.h"
 #include "common/status_writer.h"
 #include "common/superquadric_geometry.h"
+#include "common/support_clearance.h"
 
 namespace primgrasp::superquadric_detail {
 namespace {
@@ -179,21 +180,16 @@ Eigen::Matrix3d rotation_of(const std::array<double, 3>& w) {
   return Eigen::AngleAxisd(angle, v / angle).toRotationMatrix();
 }
 
-// plugin_support::support_height on bare points: 0 (the table in a frame from the support plane)
-// when the lowest point is at most 2 cm below it, else NaN.
-double support_height(const std::vector<Eigen::Vector3d>& points) {
-  double low = std::numeric_limits<double>::infinity();
-  for (const Eigen::Vector3d& p : points) low = std::min(low, p.z());
-  return low >= -0.02 ? 0.0 : kNaN;
-}
-
 // One fit of fit_superquadric, step by step; each step a method that writes its failure and
 // returns false, which ends the fit.
 class SuperquadricFit {
  public:
-  SuperquadricFit(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitOptions& o,
-                  FitResult& out)
-      : points_(points), n_(static_cast<int>(points.size())), o_(o), out_(out) {}
+  SuperquadricFit(const Cluster& cluster, const SuperquadricFitOptions& o, FitResult& out)
+      : cluster_(cluster),
+        points_(cluster.points),
+        n_(static_cast<int>(cluster.points.size())),
+        o_(o),
+        out_(out) {}
 
   void run() {
     if (!check_points() || !principal_axes() || !check_extent() || !solve_starts() ||
@@ -368,7 +364,7 @@ class SuperquadricFit {
   // the subsample and not the object).
   bool solve_starts() {
     plugin_support::even_sample(points_.size(), o_.max_points, sample_);
-    if (o_.stop_at_support) support_ = support_height(points_);
+    if (o_.stop_at_support) support_ = plugin_support::support_height(cluster_);
     double best = std::numeric_limits<double>::infinity();
     Params winner;
     for (Params& s : starts()) {
@@ -468,6 +464,7 @@ class SuperquadricFit {
     plugin_support::set_ok(out_.status);
   }
 
+  const Cluster& cluster_;
   const std::vector<Eigen::Vector3d>& points_;
   const int n_;
   const SuperquadricFitOptions& o_;
@@ -482,10 +479,9 @@ class SuperquadricFit {
 
 }  // namespace
 
-void fit_superquadric(const std::vector<Eigen::Vector3d>& points, const SuperquadricFitOptions& o,
-                      FitResult& out) {
+void fit_superquadric(const Cluster& cluster, const SuperquadricFitOptions& o, FitResult& out) {
   plugin_support::begin_fit(out, "superquadric");
-  SuperquadricFit(points, o, out).run();
+  SuperquadricFit(cluster, o, out).run();
   plugin_support::end_fit(out);
 }
 

@@ -38,7 +38,8 @@ inline constexpr int kMinPoints = 20;
 // model.params: "center" [x, y, z], "rotation" [9, rows], "semi_axes" [a1, a2, a3],
 // "exponents" [e1, e2]. Never throws; a non-ok status with a reason. Into `out` over an earlier
 // result (Primitive::fit_into). Deterministic: no random start.
-void fit_superquadric(const std::vector<Eigen::Vector3d>& points,
-                      const SuperquadricFitOptions& options, FitResult& out);
+// `cluster.points` in the base frame, metres.
+void fit_superquadric(const Cluster& cluster, const SuperquadricFitOptions& options,
+                      FitResult& out);
 
 }  // namespace primgrasp::superquadric_detail
