@@ -57,7 +57,7 @@ TEST(SimulatedSuperquadric, FirstGraspsOnEllipsoidsHold) {
     }
   }
   EXPECT_EQ(made, 6);
-  EXPECT_GE(held, 5);  // the target: at least 80 % of the superquadric grasps hold
+  EXPECT_GE(held, 5);  // the target: at least 80 % of the superquadric grasps hold
 }
 
 }  // namespace
