@@ -1,6 +1,6 @@
-// The lccp segmenter (lccp.h): Euclidean components, then supervoxels joined by local convexity
-// within each, then small segments joined to their neighbours (merge.h). PCL's templates stay
-// in this file.
+// The lccp segmenter (lccp.h): Euclidean components, then supervoxels (supervoxels.h) joined by
+// local convexity (PCL's LCCPSegmentation) within each, then small segments joined to their
+// neighbours (merge.h). PCL's templates stay in this file.
 #include "lccp.h"
 
 #include <cstdint>
@@ -18,6 +18,7 @@
 #include "primgrasp/euclidean_components.h"
 #include "primgrasp/plugin_descriptor.h"
 #include "primgrasp/thread_scratch.h"
+#include "supervoxels.h"
 
 namespace primgrasp {
 namespace {
@@ -25,7 +26,7 @@ namespace {
 const char* const kSchema = R"json({
   "$schema": "http://json-schema.org/draft-07/schema#",
   "title": "lccp",
-  "description": "Separates touching objects: within each Euclidean component (clustering.tolerance), supervoxels joined across convex edges (PCL SupervoxelClustering + LCCPSegmentation); segments of less than min_segment_area join the neighbour they touch most, and touching segments whose shared boundary has no crease are joined.",
+  "description": "Separates touching objects: within each Euclidean component (clustering.tolerance), supervoxels (PCL SupervoxelClustering's steps on a hashed voxel grid) joined across convex edges (PCL LCCPSegmentation); segments of less than min_segment_area join the neighbour they touch most, and touching segments whose shared boundary has no crease are joined.",
   "type": "object",
   "additionalProperties": false,
   "properties": {
@@ -59,8 +60,7 @@ const char* const kSchema = R"json({
 })json";
 
 struct Params {
-  float voxel = 0.0075f, seed = 0.03f;
-  float normal = 4.0f, spatial = 1.0f, color = 0.0f;
+  lccp::SupervoxelParams supervoxel;
   float concavity = 20.0f, smoothness = 0.1f;
   bool extended = true;
   double min_area = 0.01;
@@ -75,6 +75,9 @@ struct LccpScratch {
   EuclideanComponents components;
   std::vector<std::vector<int>> members;  // per component: its candidates' positions
   std::vector<int> component, segment;
+  std::vector<std::uint32_t> rgb;
+  lccp::Voxels voxels;
+  lccp::Supervoxels supervoxels;
 };
 
 class LccpSegmenter final : public Segmenter {
@@ -87,7 +90,7 @@ class LccpSegmenter final : public Segmenter {
     if (in.candidates.empty()) return;
     LccpScratch& s = thread_scratch<LccpScratch>();
     components(in, s);
-    const std::vector<std::uint32_t> label = convex_segments(in);
+    const std::vector<std::uint32_t> label = convex_segments(in, s);
     for (const std::vector<int>& member : s.members) {
       s.component.clear();
       s.segment.clear();
@@ -117,44 +120,44 @@ class LccpSegmenter final : public Segmenter {
     }
   }
 
-  // Per candidate: its LCCP segment (> 0), or 0 when the supervoxels left it out.
-  std::vector<std::uint32_t> convex_segments(const SegmenterInput& in) const {
+  // Per candidate: its LCCP segment (> 0), or 0 when it has no supervoxel.
+  std::vector<std::uint32_t> convex_segments(const SegmenterInput& in, LccpScratch& s) const {
     const std::size_t n = in.candidates.size();
-    pcl::PointCloud<PointT>::Ptr cloud(new pcl::PointCloud<PointT>);
-    cloud->resize(n);
     const bool colour = in.cloud.rgb.size() == in.cloud.size();
-    for (std::size_t k = 0; k < n; ++k) {
-      const std::size_t i = static_cast<std::size_t>(in.candidates[k]);
-      PointT& q = (*cloud)[k];
-      q.getVector3fMap() = in.cloud.points[i];
-      const std::uint32_t rgb = colour ? in.cloud.rgb[i] : 0x808080u;
-      q.r = static_cast<std::uint8_t>(rgb >> 16);
-      q.g = static_cast<std::uint8_t>(rgb >> 8);
-      q.b = static_cast<std::uint8_t>(rgb);
-      q.a = 255;
+    s.rgb.resize(colour ? n : 0);
+    for (std::size_t k = 0; colour && k < n; ++k) {
+      s.rgb[k] = in.cloud.rgb[static_cast<std::size_t>(in.candidates[k])];
     }
-    pcl::SupervoxelClustering<PointT> sv(p_.voxel, p_.seed);
-    sv.setUseSingleCameraTransform(true);
-    sv.setInputCloud(cloud);
-    sv.setColorImportance(p_.color);
-    sv.setSpatialImportance(p_.spatial);
-    sv.setNormalImportance(p_.normal);
+    lccp::compute_supervoxels(s.xyz.data(), colour ? s.rgb.data() : nullptr, n, p_.supervoxel,
+                              s.voxels, s.supervoxels);
     std::map<std::uint32_t, pcl::Supervoxel<PointT>::Ptr> supervoxels;
-    sv.extract(supervoxels);
+    for (std::size_t i = 0; i < s.supervoxels.centre.size(); ++i) {
+      auto sv = std::make_shared<pcl::Supervoxel<PointT>>();
+      sv->centroid_.getVector3fMap() = s.supervoxels.centre[i];
+      sv->normal_.getNormalVector3fMap() = s.supervoxels.normal[i];
+      supervoxels.emplace(static_cast<std::uint32_t>(i + 1), std::move(sv));
+    }
     std::multimap<std::uint32_t, std::uint32_t> adjacency;
-    sv.getSupervoxelAdjacency(adjacency);
-    pcl::PointCloud<pcl::PointXYZL>::Ptr labelled = sv.getLabeledCloud();
+    for (const auto& [a, b] : s.supervoxels.adjacent) {
+      adjacency.emplace(static_cast<std::uint32_t>(a + 1), static_cast<std::uint32_t>(b + 1));
+      adjacency.emplace(static_cast<std::uint32_t>(b + 1), static_cast<std::uint32_t>(a + 1));
+    }
     pcl::LCCPSegmentation<PointT> lccp;
     lccp.setConcavityToleranceThreshold(p_.concavity);
     lccp.setSanityCheck(false);
-    lccp.setSmoothnessCheck(true, p_.voxel, p_.seed, p_.smoothness);
+    lccp.setSmoothnessCheck(true, p_.supervoxel.voxel, p_.supervoxel.seed, p_.smoothness);
     lccp.setKFactor(p_.extended ? 1 : 0);
     lccp.setMinSegmentSize(0);
     lccp.setInputSupervoxels(supervoxels, adjacency);
     lccp.segment();
-    lccp.relabelCloud(*labelled);
+    std::map<std::uint32_t, std::uint32_t> segment_of;
+    lccp.getSupervoxelToSegmentMap(segment_of);
     std::vector<std::uint32_t> out(n, 0);
-    for (std::size_t k = 0; k < n && k < labelled->size(); ++k) out[k] = (*labelled)[k].label;
+    for (std::size_t k = 0; k < n; ++k) {
+      const int voxel = s.voxels.of_point[k];
+      const int sv = voxel < 0 ? -1 : s.supervoxels.of_voxel[static_cast<std::size_t>(voxel)];
+      if (sv >= 0) out[k] = segment_of[static_cast<std::uint32_t>(sv + 1)];
+    }
     return out;
   }
 
@@ -171,15 +174,16 @@ const char* lccp_segmenter_schema() {
 std::unique_ptr<Segmenter> make_lccp_segmenter(const nlohmann::json& config) {
   const nlohmann::json c = plugin_support::with_schema_defaults(config, kSchema);
   Params p;
-  p.voxel = c.at("voxel_resolution").get<float>();
-  p.seed = c.at("seed_resolution").get<float>();
-  if (!(p.seed > p.voxel)) {
+  lccp::SupervoxelParams& sv = p.supervoxel;
+  sv.voxel = c.at("voxel_resolution").get<float>();
+  sv.seed = c.at("seed_resolution").get<float>();
+  if (!(sv.seed > sv.voxel)) {
     throw ConfigError("`lccp.seed_resolution`: expected a number > voxel_resolution (" +
-                      std::to_string(p.voxel) + "), got " + std::to_string(p.seed));
+                      std::to_string(sv.voxel) + "), got " + std::to_string(sv.seed));
   }
-  p.normal = c.at("normal_importance").get<float>();
-  p.spatial = c.at("spatial_importance").get<float>();
-  p.color = c.at("color_importance").get<float>();
+  sv.normal = c.at("normal_importance").get<float>();
+  sv.spatial = c.at("spatial_importance").get<float>();
+  sv.color = c.at("color_importance").get<float>();
   p.concavity = c.at("concavity_tolerance").get<float>();
   p.smoothness = c.at("smoothness_threshold").get<float>();
   p.extended = c.at("extended_convexity").get<bool>();
