@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "crease.h"
+#include "key_table.h"
 #include "neighbourhood.h"
 #include "primgrasp/point_grid.h"
 #include "primgrasp/thread_scratch.h"
@@ -21,7 +22,7 @@ struct MergeScratch {
   std::vector<float> xyz;
   PointGrid grid;
   std::vector<int> next, parent;
-  std::vector<std::uint64_t> keys;
+  KeyTable voxels;
   std::vector<double> area;
   std::vector<std::uint8_t> mixed;
 };
@@ -185,22 +186,21 @@ void join_small(int count, double min_area, std::vector<double>& size, Contacts&
 constexpr double kAreaVoxel = 0.005;
 
 void segment_areas(const std::vector<float>& xyz, const std::vector<int>& segment, int count,
-                   std::vector<std::uint64_t>& keys, std::vector<double>& area) {
+                   KeyTable& voxels, std::vector<double>& area) {
   const std::size_t n = xyz.size() / 3;
-  keys.resize(n);
+  voxels.reset(n);
+  area.assign(static_cast<std::size_t>(count), 0.0);
+  int distinct = 0;
   for (std::size_t k = 0; k < n; ++k) {
-    std::uint64_t key = segment.empty() ? 0 : static_cast<std::uint64_t>(segment[k]);
+    const std::uint64_t s = segment.empty() ? 0 : static_cast<std::uint64_t>(segment[k]);
+    std::uint64_t key = s;
     for (int axis = 0; axis < 3; ++axis) {
       const double v = std::floor(xyz[3 * k + static_cast<std::size_t>(axis)] / kAreaVoxel);
       key = (key << 15) | (static_cast<std::uint64_t>(static_cast<std::int64_t>(v)) & 0x7fffu);
     }
-    keys[k] = key;
-  }
-  std::sort(keys.begin(), keys.end());
-  area.assign(static_cast<std::size_t>(count), 0.0);
-  for (std::size_t k = 0; k < n; ++k) {
-    if (k > 0 && keys[k] == keys[k - 1]) continue;
-    area[static_cast<std::size_t>(keys[k] >> 45)] += kAreaVoxel * kAreaVoxel;
+    if (voxels.insert(key, distinct) != distinct) continue;  // a voxel already counted
+    ++distinct;
+    area[s] += kAreaVoxel * kAreaVoxel;
   }
 }
 
@@ -222,7 +222,7 @@ void merge_segments(const PointCloud& cloud, const std::vector<int>& component,
     Eigen::Map<Eigen::Vector3f>(m.xyz.data() + 3 * k) =
         cloud.points[static_cast<std::size_t>(component[k])];
   }
-  segment_areas(m.xyz, {}, 1, m.keys, m.area);
+  segment_areas(m.xyz, {}, 1, m.voxels, m.area);
   if (m.area[0] < 2 * min_area) {  // too small to hold two segments of min_area: one object
     out.push_back(component);
     return;
@@ -233,7 +233,7 @@ void merge_segments(const PointCloud& cloud, const std::vector<int>& component,
     return;
   }
   const int count = compact(segment, m.next);
-  segment_areas(m.xyz, segment, count, m.keys, m.area);
+  segment_areas(m.xyz, segment, count, m.voxels, m.area);
   Contacts contact;
   count_contacts(m.grid, m.xyz, contact_radius, segment, count, m.mixed, contact);
   join_small(count, min_area, m.area, contact, m.parent);

@@ -8,6 +8,7 @@
 
 #include <Eigen/Eigenvalues>
 
+#include "key_table.h"
 #include "primgrasp/thread_scratch.h"
 
 namespace primgrasp::lccp {
@@ -15,7 +16,6 @@ namespace {
 
 constexpr int kKeyBits = 21;  // per axis of a packed grid key
 constexpr std::uint32_t kKeyMax = (1u << kKeyBits) - 1;
-constexpr std::uint64_t kNoKey = ~std::uint64_t{0};
 
 std::uint64_t pack(std::uint32_t x, std::uint32_t y, std::uint32_t z) {
   return (std::uint64_t{x} << (2 * kKeyBits)) | (std::uint64_t{y} << kKeyBits) | z;
@@ -40,47 +40,6 @@ std::uint64_t spread(std::uint64_t v) {
 std::uint64_t morton(std::uint64_t key) {
   return spread(axis_of(key, 0)) << 2 | spread(axis_of(key, 1)) << 1 | spread(axis_of(key, 2));
 }
-
-// Open-addressing map from packed keys to ids.
-class KeyTable {
- public:
-  void reset(std::size_t capacity) {
-    std::size_t size = 16;
-    shift_ = 60;
-    while (size < 2 * capacity) {
-      size *= 2;
-      --shift_;
-    }
-    keys_.assign(size, kNoKey);
-    ids_.resize(size);
-    mask_ = size - 1;
-  }
-  // The id of `key`, inserting `id` when absent.
-  int insert(std::uint64_t key, int id) {
-    std::size_t h = slot(key);
-    while (keys_[h] != kNoKey && keys_[h] != key) h = (h + 1) & mask_;
-    if (keys_[h] == kNoKey) {
-      keys_[h] = key;
-      ids_[h] = id;
-    }
-    return ids_[h];
-  }
-  int find(std::uint64_t key) const {
-    for (std::size_t h = slot(key); keys_[h] != kNoKey; h = (h + 1) & mask_) {
-      if (keys_[h] == key) return ids_[h];
-    }
-    return -1;
-  }
-
- private:
-  std::size_t slot(std::uint64_t key) const {
-    return static_cast<std::size_t>((key * 0x9e3779b97f4a7c15ULL) >> shift_);  // the top bits
-  }
-  std::vector<std::uint64_t> keys_;
-  std::vector<int> ids_;
-  std::size_t mask_ = 0;
-  int shift_ = 60;
-};
 
 struct SupervoxelScratch {
   KeyTable table;
