@@ -25,6 +25,8 @@ struct MergeScratch {
   KeyTable voxels;
   std::vector<double> area;
   std::vector<std::uint8_t> mixed;
+  std::vector<long> hits;
+  std::vector<int> touched;
 };
 
 // Points without a segment take their nearest labelled neighbour's, pass after pass; the rest
@@ -91,23 +93,32 @@ int compact(std::vector<int>& segment, std::vector<int>& map) {
 using Contacts = std::vector<std::map<int, long>>;
 
 void count_contacts(const PointGrid& grid, const std::vector<float>& xyz, double radius,
-                    const std::vector<int>& segment, int count, std::vector<std::uint8_t>& mixed,
+                    const std::vector<int>& segment, int count, MergeScratch& m,
                     Contacts& contact) {
   constexpr std::size_t kStride = 4;
   contact.assign(static_cast<std::size_t>(count), {});
-  flag_mixed_cells(grid, segment, radius, mixed);
+  flag_mixed_cells(grid, segment, radius, m.mixed);
+  std::vector<long>& hits = m.hits;  // per segment: pairs of the current point, then added
+  std::vector<int>& touched = m.touched;
+  hits.assign(static_cast<std::size_t>(count), 0);
   for (std::size_t k = 0; k < segment.size(); k += kStride) {
-    if (!mixed[grid.cell_of(k)]) continue;  // every point within radius is of its segment
+    if (!m.mixed[grid.cell_of(k)]) continue;  // every point within radius is of its segment
     const int a = segment[k];
+    touched.clear();
     grid.for_each_within(Eigen::Map<const Eigen::Vector3f>(xyz.data() + 3 * k), radius,
                          [&](std::uint32_t j, float) {
                            const int b = segment[j];
-                           if (a != b) {
-                             ++contact[static_cast<std::size_t>(a)][b];
-                             ++contact[static_cast<std::size_t>(b)][a];
+                           if (a != b && hits[static_cast<std::size_t>(b)]++ == 0) {
+                             touched.push_back(b);
                            }
                            return true;
                          });
+    for (const int b : touched) {
+      long& h = hits[static_cast<std::size_t>(b)];
+      contact[static_cast<std::size_t>(a)][b] += h;
+      contact[static_cast<std::size_t>(b)][a] += h;
+      h = 0;
+    }
   }
 }
 
@@ -235,7 +246,7 @@ void merge_segments(const PointCloud& cloud, const std::vector<int>& component,
   const int count = compact(segment, m.next);
   segment_areas(m.xyz, segment, count, m.voxels, m.area);
   Contacts contact;
-  count_contacts(m.grid, m.xyz, contact_radius, segment, count, m.mixed, contact);
+  count_contacts(m.grid, m.xyz, contact_radius, segment, count, m, contact);
   join_small(count, min_area, m.area, contact, m.parent);
   for (int& s : segment) s = root(m.parent, s);
   if (crease.angle_deg > 0) join_smooth_boundaries(m.grid, m.xyz, count, crease, segment);
