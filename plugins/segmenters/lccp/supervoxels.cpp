@@ -43,15 +43,15 @@ std::uint64_t morton(std::uint64_t key) {
 
 struct SupervoxelScratch {
   KeyTable table;
-  std::vector<std::uint64_t> key, point_key;
-  std::vector<int> order, rank, seeds, cell_first, cell_voxels, owner;
+  std::vector<std::uint64_t> key, point_key, code;
+  std::vector<int> order, rank, seeds, owner;
   std::vector<float> distance;
   std::vector<Eigen::Vector3d> sum, s1;
   std::vector<Eigen::Matrix3d> s2;
   std::vector<int> count;
   std::vector<std::vector<int>> leaves;
   std::vector<std::uint32_t> stamp;
-  std::vector<Eigen::Vector3f> transformed;
+  std::vector<Eigen::Vector3f> transformed, colour;
 };
 
 // The origin of a grid of cells of side `res` over [lo, hi] as PCL's octree places it: the
@@ -99,55 +99,60 @@ void point_keys(const float* xyz, std::size_t n, float voxel, SupervoxelScratch&
   }
 }
 
-// Voxels in Morton order of their keys, with their mean positions and colours; fills s.key
-// (per voxel) and s.table (key -> voxel).
-void make_voxels(const float* xyz, const std::uint32_t* rgb, std::size_t n, float voxel, Voxels& v,
-                 SupervoxelScratch& s) {
+// The points' voxels in Morton order of their keys: s.key (per voxel), s.table (key -> voxel),
+// v.of_point.
+void index_voxels(const float* xyz, std::size_t n, float voxel, Voxels& v, SupervoxelScratch& s) {
   point_keys(xyz, n, voxel, s);
   s.table.reset(n);
   s.key.clear();
-  std::vector<int>& first_seen = s.rank;  // per point: its voxel in order of first appearance
-  first_seen.assign(n, -1);
+  v.of_point.assign(n, -1);  // first in order of first appearance
   for (std::size_t k = 0; k < n; ++k) {
     if (s.point_key[k] == kNoKey) continue;
     const int id = s.table.insert(s.point_key[k], static_cast<int>(s.key.size()));
     if (id == static_cast<int>(s.key.size())) s.key.push_back(s.point_key[k]);
-    first_seen[k] = id;
+    v.of_point[k] = id;
   }
   const std::size_t count = s.key.size();
+  s.code.resize(count);
+  for (std::size_t i = 0; i < count; ++i) s.code[i] = morton(s.key[i]);
   s.order.resize(count);
   std::iota(s.order.begin(), s.order.end(), 0);
-  std::vector<std::uint64_t> code(count);
-  for (std::size_t i = 0; i < count; ++i) code[i] = morton(s.key[i]);
-  std::sort(s.order.begin(), s.order.end(), [&](int a, int b) { return code[a] < code[b]; });
-  std::vector<int> position(count);
-  std::vector<std::uint64_t> sorted(count);
+  std::sort(s.order.begin(), s.order.end(), [&](int a, int b) { return s.code[a] < s.code[b]; });
+  s.rank.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
-    position[static_cast<std::size_t>(s.order[i])] = static_cast<int>(i);
-    sorted[i] = s.key[static_cast<std::size_t>(s.order[i])];
+    s.rank[static_cast<std::size_t>(s.order[i])] = static_cast<int>(i);
+    s.code[i] = s.key[static_cast<std::size_t>(s.order[i])];
   }
-  s.key.swap(sorted);
+  s.key.swap(s.code);
   s.table.reset(count);
   for (std::size_t i = 0; i < count; ++i) s.table.insert(s.key[i], static_cast<int>(i));
-  v.centre.assign(count, Eigen::Vector3f::Zero());
-  v.rgb.assign(count, Eigen::Vector3f::Zero());
-  v.of_point.assign(n, -1);
+  for (int& i : v.of_point) {
+    if (i >= 0) i = s.rank[static_cast<std::size_t>(i)];
+  }
+}
+
+// Each voxel's mean position and colour.
+void average_points(const float* xyz, const std::uint32_t* rgb, std::size_t n, Voxels& v,
+                    SupervoxelScratch& s) {
+  const std::size_t count = s.key.size();
   s.sum.assign(count, Eigen::Vector3d::Zero());
-  std::vector<Eigen::Vector3f> colour(count, Eigen::Vector3f::Zero());
+  s.colour.assign(count, Eigen::Vector3f::Zero());
   s.count.assign(count, 0);
   for (std::size_t k = 0; k < n; ++k) {
-    if (first_seen[k] < 0) continue;
-    const int i = position[static_cast<std::size_t>(first_seen[k])];
-    v.of_point[k] = i;
+    if (v.of_point[k] < 0) continue;
+    const std::size_t i = static_cast<std::size_t>(v.of_point[k]);
     s.sum[i] += Eigen::Map<const Eigen::Vector3f>(xyz + 3 * k).cast<double>();
     const std::uint32_t c = rgb ? rgb[k] : 0x808080u;
-    colour[i] += Eigen::Vector3f(static_cast<float>((c >> 16) & 0xff),
-                                 static_cast<float>((c >> 8) & 0xff), static_cast<float>(c & 0xff));
+    s.colour[i] +=
+        Eigen::Vector3f(static_cast<float>((c >> 16) & 0xff), static_cast<float>((c >> 8) & 0xff),
+                        static_cast<float>(c & 0xff));
     ++s.count[i];
   }
+  v.centre.resize(count);
+  v.rgb.resize(count);
   for (std::size_t i = 0; i < count; ++i) {
     v.centre[i] = (s.sum[i] / s.count[i]).cast<float>();
-    v.rgb[i] = colour[i] / static_cast<float>(s.count[i]);
+    v.rgb[i] = s.colour[i] / static_cast<float>(s.count[i]);
   }
 }
 
@@ -241,64 +246,81 @@ Eigen::Vector3d grown_origin(const std::vector<Eigen::Vector3f>& points, double 
   return lo;
 }
 
-// Seed voxels (supervoxels.h, step 2), in Morton order of their seed cells.
-void select_seeds(const Voxels& v, const SupervoxelParams& p, SupervoxelScratch& s) {
-  s.seeds.clear();
-  const std::size_t count = v.centre.size();
-  if (count == 0) return;
-  const Eigen::Vector3d lo = grown_origin(v.centre, p.seed);
-  std::vector<std::uint64_t> cell(count);
-  for (std::size_t i = 0; i < count; ++i) cell[i] = key_of(v.centre[i], lo, p.seed);
-  // Voxels grouped by cell, cells in Morton order.
-  s.order.resize(count);
-  std::iota(s.order.begin(), s.order.end(), 0);
-  std::vector<std::uint64_t> code(count);
-  for (std::size_t i = 0; i < count; ++i) code[i] = morton(cell[i]);
-  std::sort(s.order.begin(), s.order.end(),
-            [&](int a, int b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
-  KeyTable cells;
-  cells.reset(count);
-  s.cell_first.clear();
-  for (std::size_t r = 0; r < count; ++r) {
-    const std::uint64_t c = cell[static_cast<std::size_t>(s.order[r])];
-    if (r == 0 || c != cell[static_cast<std::size_t>(s.order[r - 1])]) {
-      cells.insert(c, static_cast<int>(s.cell_first.size()));
-      s.cell_first.push_back(static_cast<int>(r));
+// Voxels binned in seed cells of side `side` from grown_origin, cells in Morton order (kept
+// per thread across frames).
+struct SeedCells {
+  Eigen::Vector3d origin;
+  std::vector<std::uint64_t> key;  // per voxel: its cell
+  std::vector<int> order, first;   // cell q's voxels: order[first[q]] .. order[first[q + 1] - 1]
+  KeyTable table;                  // cell key -> q
+  std::vector<std::uint64_t> code;
+
+  void build(const std::vector<Eigen::Vector3f>& centres, double side) {
+    const std::size_t count = centres.size();
+    origin = grown_origin(centres, side);
+    key.resize(count);
+    code.resize(count);
+    for (std::size_t i = 0; i < count; ++i) {
+      key[i] = key_of(centres[i], origin, side);
+      code[i] = morton(key[i]);
     }
+    order.resize(count);
+    std::iota(order.begin(), order.end(), 0);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return code[a] != code[b] ? code[a] < code[b] : a < b; });
+    table.reset(count);
+    first.clear();
+    for (std::size_t r = 0; r < count; ++r) {
+      const std::uint64_t c = key[static_cast<std::size_t>(order[r])];
+      if (r > 0 && c == key[static_cast<std::size_t>(order[r - 1])]) continue;
+      table.insert(c, static_cast<int>(first.size()));
+      first.push_back(static_cast<int>(r));
+    }
+    first.push_back(static_cast<int>(count));
   }
-  const std::size_t num_cells = s.cell_first.size();
-  s.cell_first.push_back(static_cast<int>(count));
-  // Calls f(voxel) for every voxel in the 27 cells around cell `c`.
-  auto around = [&](std::uint64_t c, auto&& f) {
+  std::size_t size() const { return first.size() - 1; }
+  std::uint64_t cell(std::size_t q) const {
+    return key[static_cast<std::size_t>(order[static_cast<std::size_t>(first[q])])];
+  }
+  // Calls f(voxel) for every voxel in the 27 cells around cell key c.
+  template <class Fn>
+  void for_each_around(std::uint64_t c, Fn&& f) const {
     const std::int64_t x = axis_of(c, 0), y = axis_of(c, 1), z = axis_of(c, 2);
     for (int dx = -1; dx <= 1; ++dx) {
       for (int dy = -1; dy <= 1; ++dy) {
         for (int dz = -1; dz <= 1; ++dz) {
           if (x + dx < 0 || y + dy < 0 || z + dz < 0) continue;
-          const int q = cells.find(pack(static_cast<std::uint32_t>(x + dx),
+          const int q = table.find(pack(static_cast<std::uint32_t>(x + dx),
                                         static_cast<std::uint32_t>(y + dy),
                                         static_cast<std::uint32_t>(z + dz)));
-          if (q < 0) continue;
-          for (int r = s.cell_first[static_cast<std::size_t>(q)]; r < s.cell_first[q + 1]; ++r) {
-            f(static_cast<std::size_t>(s.order[static_cast<std::size_t>(r)]));
+          for (int r = q < 0 ? 0 : first[static_cast<std::size_t>(q)];
+               q >= 0 && r < first[static_cast<std::size_t>(q) + 1]; ++r) {
+            f(static_cast<std::size_t>(order[static_cast<std::size_t>(r)]));
           }
         }
       }
     }
-  };
+  }
+};
+
+// Seed voxels (supervoxels.h, step 2), in Morton order of their seed cells. The nearest voxel
+// to a cell's centre and the voxels within seed / 2 of it lie in the 27 cells around the cell.
+void select_seeds(const Voxels& v, const SupervoxelParams& p, SupervoxelScratch& s) {
+  s.seeds.clear();
+  if (v.centre.empty()) return;
+  SeedCells& cells = thread_scratch<SeedCells>();
+  cells.build(v.centre, p.seed);
   const float radius = 0.5f * p.seed;
   const float min_points = 0.05f * radius * radius * 3.1415926536f / (p.voxel * p.voxel);
-  s.stamp.assign(count, 0);
-  for (std::size_t q = 0; q < num_cells; ++q) {
-    const std::uint64_t c = cell[static_cast<std::size_t>(s.order[s.cell_first[q]])];
+  s.stamp.assign(v.centre.size(), 0);
+  for (std::size_t q = 0; q < cells.size(); ++q) {
+    const std::uint64_t c = cells.cell(q);
+    const Eigen::Vector3d ijk(axis_of(c, 0), axis_of(c, 1), axis_of(c, 2));
     const Eigen::Vector3f centre =
-        (lo +
-         double{p.seed} *
-             (Eigen::Vector3d(axis_of(c, 0), axis_of(c, 1), axis_of(c, 2)).array() + 0.5).matrix())
-            .cast<float>();
+        (cells.origin + double{p.seed} * (ijk.array() + 0.5).matrix()).cast<float>();
     std::size_t best = 0;
     float best_d2 = std::numeric_limits<float>::max();
-    around(c, [&](std::size_t i) {
+    cells.for_each_around(c, [&](std::size_t i) {
       const float d2 = (v.centre[i] - centre).squaredNorm();
       if (d2 < best_d2 || (d2 == best_d2 && i < best)) {
         best = i;
@@ -307,7 +329,7 @@ void select_seeds(const Voxels& v, const SupervoxelParams& p, SupervoxelScratch&
     });
     if (s.stamp[best]) continue;  // already the seed of another cell
     int within = 0;
-    around(c, [&](std::size_t i) {
+    cells.for_each_around(c, [&](std::size_t i) {
       within += (v.centre[i] - v.centre[best]).norm() <= radius ? 1 : 0;
     });
     if (static_cast<float>(within) > min_points) {
@@ -443,7 +465,8 @@ void collect(const Voxels& v, const SupervoxelScratch& s, const std::vector<Cent
 void compute_supervoxels(const float* xyz, const std::uint32_t* rgb, std::size_t n,
                          const SupervoxelParams& params, Voxels& voxels, Supervoxels& out) {
   SupervoxelScratch& s = thread_scratch<SupervoxelScratch>();
-  make_voxels(xyz, rgb, n, params.voxel, voxels, s);
+  index_voxels(xyz, n, params.voxel, voxels, s);
+  average_points(xyz, rgb, n, voxels, s);
   link_neighbours(voxels, s);
   voxel_normals(voxels, s);
   select_seeds(voxels, params, s);
