@@ -1,20 +1,24 @@
 // supervoxels.h -- the lccp segmenter's supervoxels: voxels on a hashed uniform grid, grown
 // from seeds into surface patches of similar normal (Papon et al., "Voxel Cloud Connectivity
 // Segmentation", CVPR 2013), with the steps and the distance of PCL 1.13's SupervoxelClustering
-// (single-camera transform, no refinement), on flat arrays instead of an octree. No PCL.
+// (single-camera transform, no refinement), on flat arrays and hash tables instead of octrees
+// and a kd-tree. No PCL.
 //
 // 1. Voxels. A point (camera frame, m; the camera at the origin, z forward) goes to the voxel of
-//    side `voxel` of (x / z, y / z, ln z), grid origin at the minimum of those over the points:
-//    voxels of `voxel` m at 1 m, shrinking and growing with depth as the sensor's point
-//    spacing does. A voxel holds the mean position and colour of its points; its neighbours
-//    are the up to 26 voxels around it on that grid. Its normal is the smallest eigenvector of
-//    the covariance of the voxel centres of itself, its neighbours and each neighbour's
-//    neighbours (counted once per path, as PCL does), turned toward the sensor; a voxel without
-//    neighbours gets the direction to the sensor.
-// 2. Seeds. The voxel centres are binned in cells of `seed` m (origin at their minimum); per
-//    occupied cell the voxel whose centre is nearest the cell's centre is a seed, kept when more
-//    than 0.05 * pi * (seed / 2)^2 / voxel^2 voxel centres lie within seed / 2 of it. A voxel
-//    nearest to two cells' centres seeds once. Seeds go in Morton order of their cells.
+//    side `voxel` of (x / z, y / z, ln z): voxels of `voxel` m at 1 m, shrinking and growing
+//    with depth as the sensor's point spacing does. The grid's origin is where PCL's adjacency
+//    octree puts it (the points' bounds centred in a cube of 2^k voxels) and the voxels are in
+//    the octree's leaf order (Morton order of their keys). A voxel holds the mean position and
+//    colour of its points; its neighbours are the up to 26 voxels around it. Its normal is the
+//    smallest eigenvector of the covariance of the centres of itself, its neighbours and each
+//    neighbour's neighbours (counted once per path, as PCL does), turned toward the sensor; a
+//    voxel without neighbours gets the direction to the sensor.
+// 2. Seeds. The voxel centres are binned in cells of `seed` m, the origin where PCL's search
+//    octree ends up when the centres are added in order (a cube of two cells around the first,
+//    doubled away from each centre beyond it); per occupied cell, in Morton order, the voxel
+//    whose centre is nearest the cell's centre is a seed, kept when more than
+//    0.05 * pi * (seed / 2)^2 / voxel^2 voxel centres lie within seed / 2 of it. A voxel
+//    nearest to two cells' centres seeds once.
 // 3. Growth, int(1.8 * seed / voxel) - 1 rounds: each supervoxel in turn takes each neighbour
 //    of its voxels whose distance to the supervoxel's centre is below the neighbour's current
 //    distance (taking it from its owner); then each supervoxel's centre (mean position, colour,
@@ -23,10 +27,8 @@
 //    Before the first round a supervoxel's centre is the origin with a zero normal, as PCL's.
 // 4. Supervoxels touch when voxels of the two are neighbours.
 //
-// Where PCL's differs: its octrees' origins (the seed octree's grows with the points added), its
-// voxel order (octree order; here Morton order of the grid keys, the same when the keys are),
-// a seed voxel shared by two cells (PCL keeps both helpers, the first one left with a stale
-// voxel), and an isolated voxel's normal (PCL: NaN).
+// Where PCL's can differ: a voxel seeding two cells (PCL keeps two supervoxels, the first with
+// a voxel it no longer owns), an isolated voxel's normal (PCL: NaN), the order of float sums.
 #pragma once
 
 #include <cstddef>
