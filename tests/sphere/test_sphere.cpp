@@ -150,6 +150,34 @@ TEST(SphereFit, DegenerateClustersGiveStatusNotThrow) {
   expect_not_ok(nan, "non-finite");
 }
 
+// A bowl's shell: the lower cap of a sphere whose centre lies above the rim (R 7.7 cm, 6 cm
+// deep, both surfaces of a 4 mm wall). The sphere fits it well, but it is no ball: every point
+// lies below the centre, where Table II's grasps would close on air.
+TEST(SphereFit, ACapBelowItsCentreIsNoBall) {
+  const Eigen::Vector3d centre(0.0, 0.0, 0.077);
+  Cluster cap;
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  const double cos_rim = (0.077 - 0.06) / 0.077;
+  for (int i = 0; i < 2000; ++i) {
+    const double cos_t = cos_rim + (1.0 - cos_rim) * u(rng), phi = 2 * M_PI * u(rng);
+    const double sin_t = std::sqrt(1.0 - cos_t * cos_t), r = i % 2 == 0 ? 0.077 : 0.073;
+    cap.points.push_back(centre +
+                         r * Eigen::Vector3d(sin_t * std::cos(phi), sin_t * std::sin(phi), -cos_t));
+  }
+  const auto sphere = make_sphere(nlohmann::json::object());
+  const FitResult f = sphere->fit(cap, FitContext{});
+  EXPECT_EQ(f.status.code, Status::Code::kNoModel) << f.status.message;
+  EXPECT_NE(f.status.message.find("below the best sphere's centre"), std::string::npos)
+      << f.status.message;
+  // The same cap turned over (a dome, the top of a ball) is a sphere.
+  Cluster dome;
+  for (const Eigen::Vector3d& p : cap.points) dome.points.push_back(2 * centre - p);
+  const FitResult g = sphere->fit(dome, FitContext{});
+  ASSERT_TRUE(g.status.ok()) << g.status.message;
+  EXPECT_NEAR(radius_of(g.model), 0.077, 0.005);
+}
+
 PrimitiveModel model_of(const Eigen::Vector3d& c, double r) {
   PrimitiveModel m;
   m.type = "sphere";

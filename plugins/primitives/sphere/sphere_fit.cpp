@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <numeric>
 #include <string>
@@ -52,7 +53,7 @@ class SphereFit {
 
   void run() {
     if (!check_points() || !check_spread() || !ransac_hypothesis() || !refine() ||
-        !collect_inliers()) {
+        !reaches_equator() || !collect_inliers()) {
       return;
     }
     write_model();
@@ -159,6 +160,21 @@ class SphereFit {
       return false;
     }
     return true;
+  }
+
+  // Some point at or above the refined centre's height (base frame, +Z up): a ball shows at
+  // least the half of it that faces the sensor, whose top is s_r above the centre. Points all
+  // below it are a cap, the shell of a bowl (whose sphere's centre lies above its rim): not a
+  // ball, and nothing at the equator or the pole that Table II's grasps hold.
+  bool reaches_equator() {
+    double top = -std::numeric_limits<double>::infinity();
+    for (const Eigen::Vector3d& p : points_) top = std::max(top, p.z());
+    if (top >= center_.z()) return true;
+    set_failure(out_.status, Status::Code::kNoModel, kFailure,
+                "the points end %.1f mm below the best sphere's centre (r = %.1f mm): a cap, "
+                "as a bowl is, not a ball",
+                1000.0 * (center_.z() - top), 1000.0 * radius_);
+    return false;
   }
 
   // The inliers of the refined sphere over the whole cluster and their squared distances; at
