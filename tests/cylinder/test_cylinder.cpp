@@ -454,6 +454,19 @@ Cluster bowl(const Eigen::Vector3d& axis, const Eigen::Vector3d& center) {
   return c;
 }
 
+// A fit whose c_c + c_h / 2 lies 4 cm above the object (a bowl's shell fits a cylinder badly):
+// the pinch still holds the rim, the cluster's highest point, not the air above it.
+TEST_F(CylinderTest, APinchHoldsTheRimWhereTheFitsTopIsOff) {
+  const Cluster c = bowl(Eigen::Vector3d::UnitZ(), {0, 0, 0.035});
+  FitResult fit = cylinder->fit(c, context);
+  ASSERT_TRUE(fit.status.ok()) << fit.status.message;
+  const Eigen::Vector3d c_c = fit.model.vec3("point");
+  fit.model.set("point", Eigen::Vector3d(c_c + Eigen::Vector3d(0, 0, 0.04)), ParamType::kPoint);
+  const std::vector<Grasp> g = strategy->generate(fit.model, c, *robot).grasps;
+  ASSERT_EQ(labels(g), (std::set<std::string>{"pinch"}));
+  EXPECT_NEAR(g.front().g_p.z(), 0.07, 0.005);  // the rim, 4 sigma of noise
+}
+
 TEST_F(CylinderTest, GraspsWideUprightIsPinch) {
   const Cluster c = bowl(Eigen::Vector3d::UnitZ(), {0, 0, 0.035});
   const FitResult fit = cylinder->fit(c, context);
@@ -465,10 +478,15 @@ TEST_F(CylinderTest, GraspsWideUprightIsPinch) {
   const Grasp& pinch = g.front();
   EXPECT_EQ(pinch.kind, GraspKind::kPinch);
   expect_grasp_sane(pinch, robot->max_opening());
+  // Table III's c_c + c_r y + c_h/2 z, not above the cluster's highest point (the rim).
   const Eigen::Vector3d c_c = fit.model.vec3("point");
-  const Eigen::Vector3d expected = c_c + fit.model.scalar("radius") * Eigen::Vector3d::UnitY() +
-                                   fit.model.scalar("height") / 2 * Eigen::Vector3d::UnitZ();
+  Eigen::Vector3d expected = c_c + fit.model.scalar("radius") * Eigen::Vector3d::UnitY() +
+                             fit.model.scalar("height") / 2 * Eigen::Vector3d::UnitZ();
+  double rim = -1.0;
+  for (const Eigen::Vector3d& p : c.points) rim = std::max(rim, p.z());
+  expected.z() = std::min(expected.z(), rim);
   EXPECT_TRUE(pinch.g_p.isApprox(expected, 1e-9));
+  EXPECT_NEAR(pinch.g_p.z(), 0.07, 0.005);  // the rim, 4 sigma of noise
   EXPECT_TRUE((pinch.g2 - pinch.g1).normalized().isApprox(Eigen::Vector3d::UnitY(), 1e-9));
   EXPECT_NEAR(pinch.object_width, 0.01, 1e-12);  // the default pinch_wall
   EXPECT_TRUE(pinch.fits_gripper);

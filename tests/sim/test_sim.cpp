@@ -281,6 +281,31 @@ TEST(Simulation, TheSimulatedHandMeetsTheTableWhereTheClearanceSaysItDoes) {
   }
 }
 
+// A cereal bowl's shell is the lower cap of a sphere whose centre lies above the rim. Fitted as
+// that sphere, its Side and Top grasps closed on air above it (empty_at_closing in every view);
+// it is a cylinder (Table V), and its pinch at the rim lifts it and holds it for 60 s.
+TEST(Simulation, ABowlIsPinchedAtItsRimAndHeld) {
+  RenderedScene s = render_scene(
+      R"({"seed": 1, "objects": [{"type": "bowl", "radius": 0.075, "height": 0.06,
+          "wall": 0.004, "position": [0, 0]}]})",
+      "bowl", "", {"cereal_bowl"}, masses());
+  const Pipeline pipeline("", "mico");
+  attach_detection(s, pipeline.detector->detect(s.render.cloud, "bowl"));
+  ASSERT_EQ(s.detection.objects.size(), 1u);
+  const DetectedObject& o = s.detection.objects[0];
+  ASSERT_TRUE(o.primitive.has_value()) << o.no_primitive_reason;
+  EXPECT_EQ(o.primitive->type, "cylinder");
+  ASSERT_FALSE(o.grasp_order.empty());
+  const Grasp first =
+      to_world(o.grasps.at(static_cast<std::size_t>(o.grasp_order[0])), s.world_from_detection);
+  EXPECT_EQ(first.kind, GraspKind::kPinch);
+  EXPECT_NEAR(first.pose(2, 3), 0.06, 0.01);  // at the rim, 6 cm above the table
+  Simulator sim(s.scene, pipeline.robot->hand_volume(), ExecuteOptions{});
+  const GraspResult r = sim.execute(first, 0);
+  EXPECT_TRUE(r.success) << to_string(r.cause);
+  EXPECT_GE(r.lift_height, 0.05);
+}
+
 TEST(Simulation, TheMugScanIsCutIntoConvexPieces) {
   const std::string mesh = std::string(PRIMGRASP_SHARED_DATA_DIR) + "/meshes/ycb/mug/textured.obj";
   if (!std::filesystem::exists(mesh)) GTEST_SKIP() << "no shared data: " << mesh;

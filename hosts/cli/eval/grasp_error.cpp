@@ -97,7 +97,9 @@ bool ideal_model(const nlohmann::json& t, const Eigen::Matrix4d& truth_to_base,
       model.set("protrusion", std::vector<double>{protrusion ? 1.0 : 0.0});
       model.set("protrusion_direction", c_pr);
       model.set("protrusion_points", std::vector<double>{});
-      cluster.points = {c};
+      // The centre and the top of the axis: the strategies take the table's height from a
+      // cluster's lowest point and an upright rim's from its highest.
+      cluster.points = {c, c + 0.5 * s.at("height").get<double>() * axis};
       return true;
     }
     const bool has_box = (s.contains("size") || s.contains("extents")) && s.contains("center") &&

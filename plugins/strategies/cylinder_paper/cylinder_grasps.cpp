@@ -1,4 +1,5 @@
 // Grasp generation for cylindrical objects, Table III.
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <utility>
@@ -86,7 +87,7 @@ void upright_requests(const CylinderView& v, Requests& requests, GraspSet& out) 
 }  // namespace
 
 GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderGraspOptions& options,
-                         const RobotAdapter& robot, double support) {
+                         const RobotAdapter& robot, double support, double rim) {
   const Eigen::Vector3d axis = model.vec3("axis");
   const double upright_flag = model.scalar("upright");
   CylinderView v{axis,
@@ -124,14 +125,19 @@ GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderGraspOptions
     c_perp.normalize();
     request(requests.next(), GraspKind::kTop, "top", v.c_c + v.c_r * z, -z, c_perp, 2 * v.c_r);
   } else if (wide) {
-    // Pinch grasp: g_p = c_c + c_r y + c_h/2 z, g_{1,2} = g'_p -/+ Omega/2 y; the fingers hold
-    // the rim, whose thickness is pinch_wall. Side and Top would close across the diameter.
+    // Pinch grasp: g_p = c_c + c_r y + c_h/2 z (at most the rim), g_{1,2} = g'_p -/+ Omega/2 y; the
+    // fingers hold the rim, whose thickness is pinch_wall. Side and Top would close across the
+    // diameter.
     const std::string why = "diameter " + plugin_support::metres(2 * v.c_r) + " wider than Omega " +
                             plugin_support::metres(omega) + " (pinch instead)";
     missing(out, "side", MissingGraspReason::kWiderThanGripper, why);
     missing(out, "top", MissingGraspReason::kWiderThanGripper, why);
-    request(requests.next(), GraspKind::kPinch, "pinch", v.c_c + v.c_r * y + v.c_h / 2 * z, -z, y,
-            options.pinch_wall);
+    // Not above the object's highest point, where the points give one: a fit's c_h / 2 above
+    // c_c lies above the rim when the axis tilts (a bowl's shell fits a cylinder badly), and
+    // the fingers would close on air there.
+    Eigen::Vector3d g_p = v.c_c + v.c_r * y + v.c_h / 2 * z;
+    if (std::isfinite(rim)) g_p.z() = std::min(g_p.z(), rim);
+    request(requests.next(), GraspKind::kPinch, "pinch", g_p, -z, y, options.pinch_wall);
   } else {
     upright_requests(v, requests, out);
   }

@@ -1,6 +1,7 @@
 // The cylinder_paper plugin: its schema, options and the GraspStrategy over cylinder_grasps().
 #include "cylinder_paper.h"
 
+#include <algorithm>
 #include <limits>
 #include <string>
 #include <vector>
@@ -26,6 +27,14 @@ const char* const kSchema = R"json({
   }
 })json";
 
+// The cluster's highest point's z (base frame, m); NaN for an empty cluster.
+double highest_point(const Cluster& cluster) {
+  if (cluster.points.empty()) return std::numeric_limits<double>::quiet_NaN();
+  double top = -std::numeric_limits<double>::infinity();
+  for (const Eigen::Vector3d& p : cluster.points) top = std::max(top, p.z());
+  return top;
+}
+
 class CylinderPaper final : public GraspStrategy {
  public:
   explicit CylinderPaper(const CylinderGraspOptions& options) : options_(options) {}
@@ -38,7 +47,7 @@ class CylinderPaper final : public GraspStrategy {
                     const RobotAdapter& robot) const override {
     const double support = options_.clear_support ? plugin_support::support_height(cluster)
                                                   : std::numeric_limits<double>::quiet_NaN();
-    return cylinder_grasps(model, options_, robot, support);
+    return cylinder_grasps(model, options_, robot, support, highest_point(cluster));
   }
 
  private:

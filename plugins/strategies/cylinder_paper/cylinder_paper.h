@@ -8,6 +8,8 @@
 //   auto grasps = primgrasp::make_cylinder_paper({{"pinch_wall", 0.005}});
 #pragma once
 
+#include <limits>
+
 #include <memory>
 
 #include <nlohmann/json.hpp>
@@ -27,8 +29,11 @@ struct CylinderGraspOptions {
 // Table III for a cylinder model, with the groups it does not make and why (every group
 // invalid_model when the model is unusable). `support`: the table's height (base z, m) that
 // the grasps keep the hand clear of (docs/primitives.md, "Clear of the table"); NaN: none.
+// `rim`: the height (base z, m) of the object's highest point; a pinch grasp holds the rim
+// there when the model's top, c_c + c_h / 2 (Table III), lies higher. NaN: the model's top.
 GraspSet cylinder_grasps(const PrimitiveModel& model, const CylinderGraspOptions& options,
-                         const RobotAdapter& robot, double support = 0.0);
+                         const RobotAdapter& robot, double support = 0.0,
+                         double rim = std::numeric_limits<double>::quiet_NaN());
 
 // JSON Schema (draft 7) of the `cylinder_paper` config subtree, with every default.
 const char* cylinder_paper_schema();
