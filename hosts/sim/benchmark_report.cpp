@@ -424,11 +424,13 @@ void write_execution_report(const BenchmarkRun& run, const BenchmarkArgs& a) {
   std::error_code ec;
   std::filesystem::create_directories(assets, ec);
   if (ec) throw InputError("cannot create '" + assets + "': " + ec.message());
+  // The markdown first: it states whether the repository has uncommitted changes, which the
+  // report's own files, once written, would be.
+  std::ostringstream md;
+  md << execution_markdown(run, a);
   nlohmann::json rows = nlohmann::json::array();
   for (const Row& r : run.rows) rows.push_back(to_json(r));
   write_file_atomic(join(assets, "execution.json"), rows.dump(1) + "\n");
-  std::ostringstream md;
-  md << execution_markdown(run, a);
   // Pictures.
   std::vector<std::string> labels = ordered_unique(run.rows, "single", &Row::object);
   std::vector<eval::BarSeries> series;
